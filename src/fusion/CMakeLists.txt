@@ -1,0 +1,1 @@
+dgpos_module(fusion DEPS core geodesy ins gnss)

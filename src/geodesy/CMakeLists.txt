@@ -1,0 +1,1 @@
+dgpos_module(geodesy DEPS core LIBS ${GeographicLib_LIBRARIES} PROJ::proj)

@@ -1,0 +1,1 @@
+dgpos_module(gnss DEPS core geodesy)

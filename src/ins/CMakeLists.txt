@@ -1,0 +1,1 @@
+dgpos_module(ins DEPS core geodesy)

@@ -1,0 +1,1 @@
+dgpos_module(photo DEPS core geodesy)

@@ -1,0 +1,1 @@
+dgpos_module(report DEPS core io)

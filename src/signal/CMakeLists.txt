@@ -1,0 +1,1 @@
+dgpos_module(signal DEPS core LIBS PkgConfig::FFTW3)

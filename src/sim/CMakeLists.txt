@@ -1,0 +1,1 @@
+dgpos_module(sim DEPS core geodesy signal ins gnss photo)
