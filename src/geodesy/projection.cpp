@@ -51,9 +51,16 @@ Result<MapProjection> MapProjection::FromDefinition(const std::string& definitio
   }
   impl->geo_to_grid = proj_normalize_for_visualization(impl->ctx, op);
   proj_destroy(op);
-  // The conversion of the projected CRS, used by proj_factors (needs a pure projection).
-  impl->proj_only = proj_crs_get_coordoperation(impl->ctx, crs);
+  // proj_factors needs the bare projection (radians in): re-create it from the CRS's PROJ
+  // string without "+type=crs".
+  const char* ps = proj_as_proj_string(impl->ctx, crs, PJ_PROJ_5, nullptr);
+  std::string bare = ps ? ps : "";
   proj_destroy(crs);
+  for (const std::string tag : {std::string(" +type=crs"), std::string("+type=crs")}) {
+    const size_t k = bare.find(tag);
+    if (k != std::string::npos) bare.erase(k, tag.size());
+  }
+  if (!bare.empty()) impl->proj_only = proj_create(impl->ctx, bare.c_str());
   if (!impl->geo_to_grid || !impl->proj_only)
     return Error{"", 0, "crs", "PROJ failed to set up '" + definition + "'"};
   return MapProjection(std::move(impl), definition);
