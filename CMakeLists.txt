@@ -52,6 +52,9 @@ if(DGPOS_BUILD_TESTS)
 endif()
 
 include(cmake/dgpos_module.cmake)
+if(DGPOS_FUZZ)
+  add_custom_target(fuzzers)  # every *_fuzz.cpp target; `cmake --build B --target fuzzers`
+endif()
 
 set(DGPOS_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Folder with the project's shared real data (optional)")
 

@@ -37,7 +37,7 @@ FUZZ_SECONDS ?= 30
 fuzz:
 	@DGPOS_WITH_FUZZ=1 bash scripts/install-deps.sh
 	@CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDGPOS_FUZZ=ON -DDGPOS_BUILD_TESTS=OFF > build-fuzz.cmake.log 2>&1 || (cat build-fuzz.cmake.log; exit 1)
-	@cmake --build build-fuzz -j $(JOBS)
+	@cmake --build build-fuzz -j $(JOBS) --target fuzzers
 	@bash scripts/run-fuzzers.sh build-fuzz $(FUZZ_SECONDS)
 
 clean:

@@ -29,7 +29,11 @@ std::string TimeReport(const std::vector<GpsTime>& t) {
   o.precision(3);
   o << Span(t.front(), t.back());
   if (dt > 0) {
-    o << "rate: " << 1.0 / dt << " Hz (median interval " << dt * 1e3 << " ms)\n";
+    // Nominal rate: the median rate rounded to a whole number of Hz when within 0.5 %.
+    const double rate = 1.0 / dt, nominal = std::round(rate);
+    o << "rate: " << rate << " Hz (median interval " << dt * 1e3 << " ms)";
+    if (nominal > 0 && std::abs(rate - nominal) < 0.005 * nominal) o << ", nominal " << static_cast<int>(nominal) << " Hz";
+    o << "\n";
     int64_t mn = INT64_MAX, mx = 0;
     for (size_t i = 1; i < t.size(); ++i) { mn = std::min(mn, t[i] - t[i - 1]); mx = std::max(mx, t[i] - t[i - 1]); }
     o << "interval min/max: " << mn * 1e-6 << " / " << mx * 1e-6 << " ms\n";
