@@ -168,7 +168,16 @@ std::string HtmlReport::Render() const {
        "</style>\n<script>";
   h += kDygraphsJs;
   h += "</script></head><body>\n<h1>" + Escape(title_) + "</h1>\n" + body_;
-  h += "<script>\nvar charts=[];\n" + scripts_ + "</script>\n</body></html>\n";
+  // Self-check for headless tests: errors and empty charts are written into #dgpos-status.
+  h += "<div id=\"dgpos-status\" style=\"display:none\"></div>\n";
+  h += "<script>\nvar dgposErrors=[];window.addEventListener('error',function(e){dgposErrors.push(String(e.message));});\n"
+       "var charts=[];\ntry{\n" + scripts_ +
+       "}catch(e){dgposErrors.push(String(e));}\n"
+       "(function(){var empty=0;var divs=document.querySelectorAll('.dg');for(var i=0;i<divs.length;i++){"
+       "if(!divs[i].querySelector('canvas'))empty++;}"
+       "document.getElementById('dgpos-status').textContent=(dgposErrors.length||empty?'FAIL':'OK')+' charts='+divs.length+"
+       "' empty='+empty+' plots='+document.querySelectorAll('svg.xy').length+' errors='+JSON.stringify(dgposErrors);})();\n"
+       "</script>\n</body></html>\n";
   return h;
 }
 
