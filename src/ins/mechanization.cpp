@@ -82,7 +82,10 @@ StepStatus Mechanizer::Step(const ImuSample& s) {
   const Vector3d zeta1 = (e1.omega_ie_l + e1.omega_el_l) * dt;
 
   Vector3d dv_fb_b = dv;
-  if (options_.sculling) dv_fb_b += 0.5 * dtheta.cross(dv) + (dtheta_p.cross(dv) + dv_p.cross(dtheta)) / 12.0;
+  if (options_.sculling) {
+    const Vector3d rot = dtheta.cross(dv);
+    dv_fb_b += 0.5 * rot + dtheta.cross(rot) / 6.0 + (dtheta_p.cross(dv) + dv_p.cross(dtheta)) / 12.0;
+  }
   const Vector3d C_dv = old.C_l_b * dv_fb_b;
   const Vector3d dv_f_l = C_dv - 0.5 * zeta1.cross(C_dv);
   const Vector3d dv_cor_l = (g_l - (2.0 * e1.omega_ie_l + e1.omega_el_l).cross(v_mid)) * dt;

@@ -1,0 +1,61 @@
+// Simulator tests: exact increments close through the mechanization (docs/simulator.md "Tests").
+#include "dgpos/sim/flight.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dgpos/core/rotation.hpp"
+#include "dgpos/core/units.hpp"
+#include "dgpos/geodesy/wgs84.hpp"
+#include "dgpos/ins/mechanization.hpp"
+
+namespace dgpos::sim {
+namespace {
+
+ins::NavState FromRecord(const TrajectoryRecord& r) {
+  ins::NavState s;
+  s.t = r.t;
+  s.lat = r.lat_rad;
+  s.lon = r.lon_rad;
+  s.h = r.h_m;
+  s.v_eb_l = r.v_eb_l;
+  s.C_l_b = r.C_l_b;
+  return s;
+}
+
+// issue 3: simulate(ideal) -> mechanize closes on the default flight within a few mm and 0.01".
+TEST(SimulateFlight, IdealDefaultFlightClosesThroughMechanization) {
+  Scenario sc = DefaultScenario();
+  sc.imu = *GradeModel("ideal");
+  const FlightSimulation sim = SimulateFlight(sc);
+  ASSERT_EQ(sim.truth.records.size(), sim.imu_ideal.size() + 1);
+  const double minutes = SecondsBetween(sim.end, sim.static_start) / 60.0;
+  EXPECT_GT(minutes, 45.0);
+  EXPECT_LT(minutes, 62.0);
+  ASSERT_EQ(sim.strips.size(), 8u);
+  ins::Mechanizer m(FromRecord(sim.truth.records[0]));
+  double max_pos = 0.0, max_att = 0.0, max_vel = 0.0;
+  double max_h = 0.0;
+  for (size_t i = 0; i < sim.imu_ideal.size(); ++i) {
+    ASSERT_EQ(m.Step(sim.imu_ideal.samples[i]), ins::StepStatus::kOk);
+    const TrajectoryRecord& r = sim.truth.records[i + 1];
+    const Eigen::Vector3d d = geodesy::EnuOffset({r.lat_rad, r.lon_rad, r.h_m}, {m.state().lat, m.state().lon, m.state().h});
+    max_pos = std::max(max_pos, std::hypot(d.x(), d.y()));
+    max_h = std::max(max_h, std::abs(d.z()));
+    max_vel = std::max(max_vel, (m.state().v_eb_l - r.v_eb_l).norm());
+    max_att = std::max(max_att, LogSO3(m.state().C_l_b * r.C_l_b.transpose()).norm());
+    if (std::getenv("DGPOS_DEBUG") && i % 640 == 0)
+      std::printf("%8.1f  dE %9.5f dN %9.5f dU %9.5f dv %9.6f %9.6f %9.6f  h %8.2f V %6.2f\n", SecondsBetween(r.t, sim.static_start), d.x(), d.y(), d.z(),
+                  (m.state().v_eb_l - r.v_eb_l).x(), (m.state().v_eb_l - r.v_eb_l).y(), (m.state().v_eb_l - r.v_eb_l).z(), r.h_m, r.v_eb_l.norm());
+  }
+  RecordProperty("max_horizontal_m", std::to_string(max_pos));
+  std::printf("closure: horiz %.4f m, vert %.4f m, vel %.5f m/s, att %.5f arcsec\n", max_pos, max_h, max_vel,
+              max_att / kArcsec);
+  EXPECT_LT(max_pos, 0.010);  // measured 6.5 mm after 57 min (third-order sculling, docs/ins.md)
+  EXPECT_LT(max_h, 0.005);
+  EXPECT_LT(max_att, 0.01 * kArcsec);
+}
+
+}  // namespace
+}  // namespace dgpos::sim
