@@ -1,0 +1,73 @@
+#pragma once
+/// @file
+/// Ambiguity Dilution Of Precision (Teunissen 1997; thesis ch. 5, eq. 5.5-5.18): GPS-only
+/// over K epochs and INS-aided, where the INS supplies coordinate differences with a cofactor
+/// q_δ obtained by covariance propagation of a 15-state INS error model (Table 5.1). The
+/// closed forms (eq. 5.7, 5.17/5.18) are checked against the determinant of the assembled
+/// float-ambiguity covariance (docs/adop.md).
+#include <string>
+#include <vector>
+#include <Eigen/Core>
+
+namespace dgpos::gnss {
+
+/// Grade of the inertial system in Table 5.1.
+enum class ImuGrade { kNone, kNavigation, kTactical };
+
+/// Table 5.1 INS error parameters (SI units).
+struct InsErrorParams {
+  double gyro_bias_rps = 0;        ///< gyro drift (random constant + 1st-order GM) [rad/s]
+  double gyro_arw = 0;             ///< angle random walk [rad/sqrt(s)]
+  double accel_bias_mps2 = 0;      ///< accelerometer bias [m/s²]
+  double accel_vrw = 0;            ///< velocity random walk [m/s/sqrt(s)]
+  double correlation_time_s = 3600.0;   ///< Gauss–Markov correlation time of the biases
+  double initial_attitude_sigma_rad = 0;  ///< initial tilt sigma (heading: 3×) [rad]
+};
+/// Table 5.1 parameters of a grade (kNone: all zero).
+InsErrorParams TableFiveOneParams(ImuGrade g);
+
+struct AdopOptions {
+  ImuGrade imu = ImuGrade::kNone;
+  int num_sats = 5;                  ///< m satellites -> n = m−1 DD ambiguities (one frequency)
+  bool good_geometry = true;         ///< good: well spread satellites; poor: clustered
+  double accel_mps2 = 0.1;           ///< vehicle acceleration A driving the INS error growth
+  int epochs = 30;                   ///< K epochs
+  double dt_s = 1.0;                 ///< epoch interval
+  double code_sigma_m = 0.6;         ///< Table 5.1
+  double phase_sigma_m = 0.003;      ///< Table 5.1
+  double wavelength_m = 0.19029367;  ///< L1
+  bool Validate(std::string* why) const;
+};
+
+struct AdopEpoch {
+  int epoch = 0;               ///< 1..K
+  double t_s = 0.0;            ///< (epoch−1)·dt
+  double adop_gps = 0.0;       ///< GPS only, eq. 5.5 with 5.6 accumulated over epochs
+  double adop = 0.0;           ///< with the configured IMU (== adop_gps for kNone)
+  double adop_closed_form = 0.0;   ///< eq. 5.7 (GPS) / 5.18 (INS), single epoch form
+  double q_delta_m2 = 0.0;     ///< INS coordinate-difference variance used at this epoch [m²]
+  double volume_ratio = 1.0;   ///< search-space volume GPS-only / INS-aided (Fig. 5.4)
+};
+
+/// Satellite line-of-sight unit vectors (ECEF-free, local ENU) of the two geometries.
+std::vector<Eigen::Vector3d> AdopGeometry(int num_sats, bool good_geometry);
+
+/// Float DD ambiguity covariance [cycles²] of one epoch from the assembled model
+/// (eq. 5.9-5.14): unknowns = 3 coordinates + n ambiguities, observations = DD code and
+/// phase (D-correlated), plus, when `q_delta_m2` > 0, a direct coordinate observation with
+/// variance q_δ on each axis. Numeric inverse; used to check the closed forms.
+Eigen::MatrixXd AssembledAmbiguityCovariance(const std::vector<Eigen::Vector3d>& los_l, double code_sigma_m,
+                                             double phase_sigma_m, double wavelength_m, double q_delta_m2);
+
+/// Eq. 5.7: |Q_â| = m (σφ²/λ²)^(m−1) (1 + σp²/σφ²)^3 for m satellites, one epoch.
+double AdopClosedFormGps(int num_sats, double code_sigma_m, double phase_sigma_m, double wavelength_m);
+
+/// Position variance [m²] per axis of a free-inertial INS after t seconds of the 15-state
+/// error model (position, velocity, attitude, accel bias, gyro bias) at acceleration A.
+/// Covariance propagation with the given parameters (docs/adop.md §3).
+std::vector<double> InsPositionVariance(const InsErrorParams& p, double accel_mps2, double dt_s, int steps);
+
+/// The ADOP curve over K epochs.
+std::vector<AdopEpoch> ComputeAdop(const AdopOptions& opt);
+
+}  // namespace dgpos::gnss

@@ -1,0 +1,89 @@
+#pragma once
+/// @file
+/// Kinematic/static DD carrier-phase positioning (thesis ch. 2.2, eq. 2.2-2.3): an extended
+/// Kalman filter with rover position, velocity and one SD ambiguity per (satellite, frequency)
+/// (dd_model.hpp), LAMBDA integer resolution of the DD ambiguities with a ratio test,
+/// fix-and-hold, forward/backward/combined runs. docs/gnss.md §6-8.
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+#include <Eigen/Core>
+#include "dgpos/gnss/dd_model.hpp"
+#include "dgpos/gnss/ephemeris.hpp"
+#include "dgpos/gnss/observation.hpp"
+#include "dgpos/gnss/spp.hpp"
+
+namespace dgpos::gnss {
+
+enum class RtkMode { kKinematic, kStatic };
+enum class RtkDirection { kForward, kBackward, kCombined };
+
+struct RtkOptions {
+  RtkMode mode = RtkMode::kKinematic;
+  RtkDirection direction = RtkDirection::kForward;
+  DdOptions dd;
+  SlipDetector::Options slip;
+  SppOptions spp;
+  double accel_psd = 1.0;             ///< kinematic: white acceleration PSD [m²/s³] per axis
+  double amb_init_sigma_cyc = 30.0;   ///< initial SD ambiguity sigma [cycles]
+  double amb_process_noise_cyc2ps = 1e-8;  ///< SD ambiguity random walk [cycles²/s]
+  double ratio_threshold = 3.0;       ///< accept the fix when sqnorm2/sqnorm1 >= this
+  int min_fix_dd = 4;                 ///< minimal number of DD ambiguities to attempt a fix
+  bool fix_and_hold = true;           ///< feed fixed DDs back as pseudo-measurements
+  double hold_sigma_cyc = 0.001;
+  double max_age_s = 30.0;            ///< base/rover epochs further apart are not paired
+  double innovation_gate_m = 3.0;     ///< phase residuals above this reset that ambiguity
+  bool Validate(std::string* why) const;
+};
+
+/// One solution epoch (rover antenna phase centre).
+struct RtkEpochResult {
+  GpsTime t;
+  Eigen::Vector3d r_e = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_e = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d cov_r_e = Eigen::Matrix3d::Identity();
+  int quality = 0;         ///< 1 fixed, 2 float, 5 single (SPP), 0 none
+  int num_sats = 0;
+  double ratio = 0.0;
+  double age_s = 0.0;      ///< rover − base time [s]
+  int num_dd = 0;          ///< DD phase rows used
+};
+
+/// The filter, one epoch at a time (time may run backwards: a backward pass is the same
+/// filter fed in reverse). Numeric only: no I/O, no printing.
+class RtkFilter {
+ public:
+  explicit RtkFilter(const RtkOptions& opt);
+  /// Process the rover epoch with the matching base epoch. `r_base_e` base antenna [m].
+  RtkEpochResult Update(const ObsEpoch& rover, const ObsEpoch& base, const NavData& nav,
+                        const Eigen::Vector3d& r_base_e);
+
+ private:
+  void Predict(double dt);
+  void AddOrResetAmbiguity(const AmbKey& k, double value_cyc);
+  int StateIndex(const AmbKey& k) const;
+  void RemoveState(int idx);
+  RtkOptions opt_;
+  Eigen::VectorXd x_;     ///< [r_e(3), v_e(3), SD ambiguities [cycles]]
+  Eigen::MatrixXd P_;
+  std::vector<AmbKey> amb_;   ///< ambiguity of state 6 + i
+  std::map<AmbKey, GpsTime> amb_last_seen_;
+  bool initialised_ = false;
+  GpsTime t_prev_;
+  SlipDetector rover_slip_, base_slip_;
+  std::map<AmbKey, double> held_;   ///< fixed SD ambiguities (relative to the hold reference)
+};
+
+/// Whole-file processing: pair rover and base epochs by time tag, run forward, backward or
+/// both and combine (fixed epochs preferred, else covariance-weighted mean).
+/// `progress` (may be empty) receives the fraction done.
+std::vector<RtkEpochResult> ProcessRtk(const ObsData& rover, const ObsData& base, const NavData& nav,
+                                       const Eigen::Vector3d& r_base_e, const RtkOptions& opt,
+                                       const std::function<void(double)>& progress = {});
+
+/// Combine forward and backward results of the same epochs (matched by time).
+std::vector<RtkEpochResult> CombineForwardBackward(const std::vector<RtkEpochResult>& fwd,
+                                                   const std::vector<RtkEpochResult>& bwd);
+
+}  // namespace dgpos::gnss

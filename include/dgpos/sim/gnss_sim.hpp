@@ -1,0 +1,55 @@
+#pragma once
+/// @file
+/// GNSS observation simulator: base and rover code/phase/Doppler on GPS L1/L2 from a truth
+/// trajectory and real broadcast orbits (docs/gnss.md §9). Noise per Table 5.1 (code 0.6 m,
+/// phase 3 mm at zenith, elevation dependent), multipath, residual differential ionosphere and
+/// troposphere growing with baseline length, cycle slips, loss of lock, elevation mask,
+/// satellite exclusion (the thesis' weak constellation), antenna lever arm. Deterministic for
+/// a given seed (std::mt19937_64).
+#include <cstdint>
+#include <string>
+#include <vector>
+#include <Eigen/Core>
+#include "dgpos/core/trajectory.hpp"
+#include "dgpos/geodesy/wgs84.hpp"
+#include "dgpos/gnss/ephemeris.hpp"
+#include "dgpos/gnss/observation.hpp"
+
+namespace dgpos::sim {
+
+struct GnssSimOptions {
+  double interval_s = 1.0;                  ///< output epoch interval [s]
+  double elevation_mask_rad = 10.0 * 3.14159265358979323846 / 180.0;
+  std::vector<gnss::SatId> excluded;        ///< satellites not simulated (weak constellation)
+  int max_sats = 0;                         ///< keep at most this many (highest), 0 = all
+  double code_sigma_m = 0.6;                ///< zenith, Table 5.1
+  double phase_sigma_m = 0.003;             ///< zenith, Table 5.1
+  double doppler_sigma_hz = 0.05;
+  double multipath_code_m = 0.3;            ///< code multipath amplitude (1st-order GM, 60 s)
+  double multipath_phase_m = 0.002;
+  double multipath_tau_s = 60.0;
+  double iono_ppm = 1.0;                    ///< residual DD L1 ionosphere [ppm of baseline]
+  double tropo_ppm = 0.2;                   ///< residual relative troposphere [ppm]
+  double slip_rate_per_hour = 0.0;          ///< per satellite and frequency
+  double loss_of_lock_rate_per_hour = 0.0;  ///< per satellite (both frequencies, 5-30 s)
+  Eigen::Vector3d l_ba_b_frd = Eigen::Vector3d::Zero();  ///< lever arm IMU->antenna, FRD [m]
+  double receiver_clock_drift = 1e-8;       ///< [s/s] (rover and base clocks both drift)
+  bool Validate(std::string* why) const;
+};
+
+struct GnssSimOutput {
+  gnss::ObsData base;
+  gnss::ObsData rover;
+  Eigen::Vector3d r_base_e = Eigen::Vector3d::Zero();
+  int num_slips = 0;
+};
+
+/// Simulate base and rover observations at the truth trajectory's epochs resampled to
+/// `interval_s` (the trajectory is the IMU centre unless the lever arm is zero; the antenna is
+/// at r + C_l_b · l_ba_b). Satellites come from `nav` (real orbits). `seed` fixes every random
+/// draw. Error when the trajectory is empty or no ephemeris covers it.
+Result<GnssSimOutput> SimulateGnssObservations(const Trajectory& truth, const gnss::NavData& nav,
+                                               const geodesy::Geodetic& base, const GnssSimOptions& opt,
+                                               uint64_t seed);
+
+}  // namespace dgpos::sim
