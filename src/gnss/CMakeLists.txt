@@ -1,1 +1,1 @@
-dgpos_module(gnss DEPS core geodesy)
+dgpos_module(gnss DEPS core geodesy LIBS nlohmann_json::nlohmann_json)
