@@ -1,0 +1,20 @@
+#pragma once
+/// @file
+/// 1/f^gamma noise generator of Kasdin (1995, Proc. IEEE 83(5), eq. 116): white Gaussian
+/// noise filtered by the fractional-integration filter h_0 = 1, h_k = h_{k-1} (k - 1 + g/2) / k,
+/// giving a one-sided PSD S(f) = Q / |2 sin(pi f T)|^gamma ~ Q / (2 pi f T)^gamma. The thesis
+/// uses it as the reference independent of wavelet synthesis (thesis 4.4.2).
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace dgpos::signal {
+
+/// n samples of 1/f^gamma noise; gamma in [-2, 2] (any real works), `q` the variance of the
+/// driving white noise, deterministic for a given `seed` (std::mt19937_64 + normal_distribution).
+std::vector<double> KasdinNoise(size_t n, double gamma, double q, uint64_t seed);
+
+/// The Kasdin filter coefficients h_0..h_{n-1}.
+std::vector<double> KasdinFilter(size_t n, double gamma);
+
+}  // namespace dgpos::signal

@@ -1,0 +1,60 @@
+#pragma once
+/// @file
+/// The wavelet-domain 1/f^gamma + white noise model (thesis 4.3–4.4, eq. 4.10) and its
+/// maximum-likelihood EM estimator (Wornell & Oppenheim 1992; thesis Appendix A;
+/// docs/wavelet.md section 4).
+#include <string>
+#include <vector>
+
+#include "dgpos/wavelet/dwt.hpp"
+
+namespace dgpos::wavelet {
+
+/// var(r_n^m) = sigma2 * 2^(-gamma m) + sigma_w2 (eq. 4.10), m numbered 1 (coarsest) ..
+/// `levels` (finest, octave [fs/4, fs/2]) of a `levels`-level decomposition. Units: those of
+/// the series squared.
+struct NoiseModel {
+  double gamma = 0.0;
+  double sigma2 = 0.0;
+  double sigma_w2 = 0.0;
+  int levels = 0;          ///< L of the decomposition the scale numbers m refer to
+  int iterations = 0;      ///< EM iterations used
+  bool converged = false;  ///< |delta gamma| < tol reached
+  /// sigma_m^2 for the band `octave` (1 = finest, covering fs/4..fs/2): m = levels + 1 - octave.
+  double VarianceAtOctave(int octave) const;
+};
+
+struct EmOptions {
+  int max_iter = 2000;
+  double tol = 1e-7;      ///< on gamma between iterations
+  bool Validate(std::string* why) const;
+};
+
+/// EM estimate from per-band sample variances: `var[m-1]` = sigma_hat_m^2 (eq. 4.14) and
+/// `count[m-1]` = N(m), for bands m = first_m .. first_m + var.size() - 1 of an
+/// `levels`-level decomposition. Needs >= 3 bands with positive variance.
+NoiseModel EstimateNoiseEm(const std::vector<double>& var, const std::vector<double>& count, int first_m, int levels,
+                           const EmOptions& opt = {});
+
+/// EM from a series: periodized DWT with `levels` levels, bands whose lower frequency edge
+/// fs / 2^(octave+1) is >= min_band_hz (0 = all) enter the estimate.
+NoiseModel EstimateNoise(const std::vector<double>& x, const FilterBank& w, int levels, double fs_hz,
+                         double min_band_hz = 0.0, const EmOptions& opt = {});
+
+/// Moving-window estimates (thesis Figs 4.9/4.10): windows of `window` samples every `step`.
+struct WindowEstimate {
+  size_t start = 0;  ///< first sample of the window
+  NoiseModel model;
+};
+struct MovingOptions {
+  int window = 4096;
+  int step = 1024;
+  int levels = 0;            ///< 0: log2(window) - 3 (coarsest band 8 coefficients)
+  double min_band_hz = 0.0;  ///< bands used start at this frequency (after a high-pass)
+  EmOptions em;
+  bool Validate(std::string* why) const;
+};
+std::vector<WindowEstimate> EstimateNoiseMoving(const std::vector<double>& x, const FilterBank& w, double fs_hz,
+                                                const MovingOptions& opt);
+
+}  // namespace dgpos::wavelet

@@ -1,0 +1,125 @@
+#include "dgpos/wavelet/denoise.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace dgpos::wavelet {
+
+bool ParseThresholdRule(const std::string& s, ThresholdRule* r) {
+  if (s == "sure") *r = ThresholdRule::kSure;
+  else if (s == "hybrid") *r = ThresholdRule::kHybrid;
+  else if (s == "universal") *r = ThresholdRule::kUniversal;
+  else return false;
+  return true;
+}
+
+double Sure(const std::vector<double>& x, double t) {
+  double s = static_cast<double>(x.size());
+  for (double v : x) {
+    const double a = std::abs(v);
+    if (a <= t) s -= 2.0;
+    const double mn = std::min(a, t);
+    s += mn * mn;
+  }
+  return s;
+}
+
+double UniversalThreshold(size_t n) { return n > 1 ? std::sqrt(2.0 * std::log(static_cast<double>(n))) : 0.0; }
+
+double SureThreshold(const std::vector<double>& x) {
+  const size_t n = x.size();
+  if (n == 0) return 0.0;
+  const double lam = UniversalThreshold(n);
+  std::vector<double> a(n);
+  for (size_t i = 0; i < n; ++i) a[i] = std::abs(x[i]);
+  std::sort(a.begin(), a.end());
+  // SURE(t) = n - 2 c(t) + S(c) + (n - c) t^2 with c = #{a <= t}, S(c) = sum of the c smallest a^2.
+  size_t c = 0;
+  double S = 0;
+  while (c < n && a[c] <= 0.0) ++c;  // exact zeros
+  double best_t = 0.0, best = static_cast<double>(n) - 2.0 * c;
+  size_t i = c;
+  while (i < n && a[i] <= lam) {
+    const double t = a[i];
+    while (i < n && a[i] == t) {
+      S += t * t;
+      ++i;
+    }
+    const double v = static_cast<double>(n) - 2.0 * i + S + (n - i) * t * t;
+    if (v < best) {
+      best = v;
+      best_t = t;
+    }
+  }
+  const double v = static_cast<double>(n) - 2.0 * i + S + (n - i) * lam * lam;
+  if (v < best) best_t = lam;
+  return best_t;
+}
+
+double HybridThreshold(const std::vector<double>& x) {
+  const size_t n = x.size();
+  if (n < 2) return 0.0;
+  double s = 0;
+  for (double v : x) s += v * v;
+  const double nn = static_cast<double>(n);
+  const double s2 = (s - nn) / nn;
+  const double eta = std::pow(std::log2(nn), 1.5) / std::sqrt(nn);
+  return s2 <= eta ? UniversalThreshold(n) : SureThreshold(x);
+}
+
+double Threshold(const std::vector<double>& x, ThresholdRule rule) {
+  switch (rule) {
+    case ThresholdRule::kSure: return SureThreshold(x);
+    case ThresholdRule::kHybrid: return HybridThreshold(x);
+    case ThresholdRule::kUniversal: return UniversalThreshold(x.size());
+  }
+  return 0.0;
+}
+
+void SoftThreshold(std::vector<double>* y, double t) {
+  for (double& v : *y) {
+    const double a = std::abs(v) - t;
+    v = a > 0 ? std::copysign(a, v) : 0.0;
+  }
+}
+
+void HardThreshold(std::vector<double>* y, double t) {
+  for (double& v : *y)
+    if (std::abs(v) <= t) v = 0.0;
+}
+
+bool DenoiseOptions::Validate(std::string* why) const {
+  if (levels < 1 || levels > 30) return *why = "levels must lie in 1..30", false;
+  return true;
+}
+
+DenoiseResult Denoise(const std::vector<double>& x, const FilterBank& w, const NoiseModel& model,
+                      const DenoiseOptions& opt) {
+  std::string why;
+  if (!opt.Validate(&why)) throw std::invalid_argument(why);
+  Decomposition d = Wavedec(x, w, opt.mode, opt.levels);
+  DenoiseResult r;
+  const int L = d.levels();
+  for (int m = 1; m <= L; ++m) {
+    std::vector<double>& b = d.detail[m - 1];
+    BandReport br;
+    br.m = m;
+    br.count = b.size();
+    const double v = model.VarianceAtOctave(L + 1 - m);
+    br.sigma_m = v > 0 ? std::sqrt(v) : 0.0;
+    if (br.sigma_m > 0 && std::isfinite(br.sigma_m)) {
+      for (double& c : b) c /= br.sigma_m;
+      br.threshold = Threshold(b, opt.rule);
+      if (opt.hard) HardThreshold(&b, br.threshold);
+      else SoftThreshold(&b, br.threshold);
+      for (double& c : b) c *= br.sigma_m;
+    }
+    for (double c : b) br.kept += c != 0.0;
+    r.bands.push_back(br);
+  }
+  r.y = Waverec(d, w);
+  return r;
+}
+
+}  // namespace dgpos::wavelet
