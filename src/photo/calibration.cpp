@@ -1,0 +1,281 @@
+#include "dgpos/photo/calibration.hpp"
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "dgpos/core/rotation.hpp"
+#include "dgpos/geodesy/wgs84.hpp"
+
+namespace dgpos::photo {
+
+bool BoresightOptions::Validate(std::string* why) const {
+  auto fail = [&](const char* s) {
+    if (why) *why = s;
+    return false;
+  };
+  if (!(central_fraction > 0.0 && central_fraction <= 1.0)) return fail("central_fraction must be in (0, 1]");
+  if (!(outlier_sigmas > 1.0)) return fail("outlier_sigmas must be > 1");
+  if (!(outlier_floor_rad >= 0.0)) return fail("outlier_floor must be >= 0");
+  if (min_images < 2) return fail("min_images must be >= 2");
+  return true;
+}
+
+bool DelayOptions::Validate(std::string* why) const {
+  if (!(max_s > min_s) || !(step_s > 0.0) || (max_s - min_s) / step_s > 100000) {
+    if (why) *why = "delay scan needs max > min and 0 < step (at most 1e5 steps)";
+    return false;
+  }
+  if (!(tolerance_s > 0.0 && tolerance_s < step_s)) {
+    if (why) *why = "delay tolerance must be in (0, step)";
+    return false;
+  }
+  return boresight.Validate(why);
+}
+
+Result<std::vector<ReferencePair>> MatchReference(const std::vector<CameraEvent>& events,
+                                                  const std::vector<ExteriorOrientation>& reference) {
+  std::map<std::string, const CameraEvent*> by_id;
+  for (const auto& e : events) by_id[e.photo_id] = &e;
+  std::vector<ReferencePair> out;
+  for (const auto& r : reference) {
+    auto it = by_id.find(r.photo_id);
+    if (it == by_id.end()) return Error{"", 0, "photo_id", "reference image '" + r.photo_id + "' has no camera event"};
+    out.push_back({*it->second, r});
+  }
+  if (out.empty()) return Error{"", 0, "photo_id", "no reference image matches an event"};
+  return out;
+}
+
+namespace {
+
+// Per-image C_b_c(t + delay) by eq. (6.1).
+Result<std::vector<Eigen::Matrix3d>> PerImageBoresight(const Trajectory& traj, const std::vector<ReferencePair>& ref,
+                                                       const std::vector<int>& idx, double delay_s) {
+  std::vector<Eigen::Matrix3d> out;
+  out.reserve(idx.size());
+  const int64_t d = SecondsToNs(delay_s);
+  for (int i : idx) {
+    auto pose = InterpolateTrajectory(traj, ref[i].event.t + d);
+    if (!pose.ok()) {
+      Error e = pose.error();
+      e.field = "photo_id " + ref[i].event.photo_id;
+      return e;
+    }
+    const auto& p = pose.value();
+    const Eigen::Matrix3d C_e_b = geodesy::C_e_l(p.lat_rad, p.lon_rad) * p.C_l_b;
+    out.push_back(C_e_b.transpose() * ref[i].reference.C_e_c);
+  }
+  return out;
+}
+
+// Karcher mean of rotations (residuals left-multiplied, i.e. about the body axes).
+Eigen::Matrix3d KarcherMean(const std::vector<Eigen::Matrix3d>& C, const std::vector<char>& use) {
+  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+  for (size_t i = 0; i < C.size(); ++i)
+    if (use[i]) S += C[i];
+  Eigen::Matrix3d M = Orthonormalize(S);
+  for (int it = 0; it < 20; ++it) {
+    Eigen::Vector3d m = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (size_t i = 0; i < C.size(); ++i)
+      if (use[i]) m += LogSO3(C[i] * M.transpose()), ++n;
+    m /= std::max(n, 1);
+    M = ExpSO3(m) * M;
+    if (m.norm() < 1e-14) break;
+  }
+  return M;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const size_t k = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  double m = v[k];
+  if (v.size() % 2 == 0) m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + k));
+  return m;
+}
+
+struct Fit {
+  Eigen::Matrix3d M;
+  Eigen::Vector3d std;
+  int n = 0;
+};
+
+Fit FitFixed(const std::vector<Eigen::Matrix3d>& C, const std::vector<char>& use) {
+  Fit f;
+  f.M = KarcherMean(C, use);
+  Eigen::Vector3d s2 = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < C.size(); ++i)
+    if (use[i]) s2 += LogSO3(C[i] * f.M.transpose()).cwiseAbs2(), ++f.n;
+  f.std = f.n > 1 ? Eigen::Vector3d((s2 / (f.n - 1)).cwiseSqrt()) : Eigen::Vector3d::Zero();
+  return f;
+}
+
+std::vector<int> CentralImages(const std::vector<ReferencePair>& ref, double fraction) {
+  double e0 = 1e300, e1 = -1e300, n0 = 1e300, n1 = -1e300;
+  for (const auto& r : ref) {
+    e0 = std::min(e0, r.reference.easting_m), e1 = std::max(e1, r.reference.easting_m);
+    n0 = std::min(n0, r.reference.northing_m), n1 = std::max(n1, r.reference.northing_m);
+  }
+  const double ce = 0.5 * (e0 + e1), cn = 0.5 * (n0 + n1);
+  const double he = 0.5 * (e1 - e0) * fraction + 1e-6, hn = 0.5 * (n1 - n0) * fraction + 1e-6;
+  std::vector<int> idx;
+  for (size_t i = 0; i < ref.size(); ++i)
+    if (std::abs(ref[i].reference.easting_m - ce) <= he && std::abs(ref[i].reference.northing_m - cn) <= hn)
+      idx.push_back(static_cast<int>(i));
+  return idx;
+}
+
+// Robust estimate: iterate mean and per-axis MAD rejection to a stable inlier set.
+std::vector<char> RobustInliers(const std::vector<Eigen::Matrix3d>& C, const BoresightOptions& o) {
+  std::vector<char> use(C.size(), 1);
+  for (int it = 0; it < 20; ++it) {
+    const Eigen::Matrix3d M = KarcherMean(C, use);
+    std::vector<Eigen::Vector3d> r(C.size());
+    for (size_t i = 0; i < C.size(); ++i) r[i] = LogSO3(C[i] * M.transpose());
+    Eigen::Vector3d med, sig;
+    for (int k = 0; k < 3; ++k) {
+      std::vector<double> v;
+      for (size_t i = 0; i < C.size(); ++i)
+        if (use[i]) v.push_back(r[i](k));
+      med(k) = Median(v);
+      for (double& x : v) x = std::abs(x - med(k));
+      sig(k) = 1.4826 * Median(v);
+    }
+    std::vector<char> nu(C.size(), 1);
+    int n = 0;
+    for (size_t i = 0; i < C.size(); ++i) {
+      for (int k = 0; k < 3; ++k) {
+        const double lim = std::max(o.outlier_floor_rad, o.outlier_sigmas * sig(k));
+        if (std::abs(r[i](k) - med(k)) > lim) nu[i] = 0;
+      }
+      n += nu[i];
+    }
+    if (n < o.min_images) return use;  // keep the previous set rather than collapse
+    if (nu == use) break;
+    use = nu;
+  }
+  return use;
+}
+
+BoresightResult MakeResult(const Fit& f, const std::vector<ReferencePair>& ref, const std::vector<int>& idx,
+                           const std::vector<char>& use) {
+  BoresightResult b;
+  b.C_b_c = f.M;
+  b.boresight = BoresightFromC_b_c(f.M);
+  b.std_rad = f.std;
+  b.n_used = f.n;
+  b.sigma_mean_rad = f.n > 0 ? Eigen::Vector3d(f.std / std::sqrt(static_cast<double>(f.n))) : Eigen::Vector3d::Zero();
+  b.n_central = static_cast<int>(idx.size());
+  for (size_t i = 0; i < idx.size(); ++i)
+    if (!use[i]) b.rejected_photos.push_back(ref[idx[i]].event.photo_id);
+  b.n_rejected = static_cast<int>(b.rejected_photos.size());
+  return b;
+}
+
+}  // namespace
+
+Result<BoresightResult> CalibrateBoresight(const Trajectory& traj, const std::vector<ReferencePair>& ref,
+                                           double delay_s, const BoresightOptions& opts) {
+  std::string why;
+  if (!opts.Validate(&why)) return Error{"", 0, "boresight options", why};
+  const std::vector<int> idx = CentralImages(ref, opts.central_fraction);
+  if (static_cast<int>(idx.size()) < opts.min_images)
+    return Error{"", 0, "reference", "only " + std::to_string(idx.size()) + " central reference images (need " +
+                                         std::to_string(opts.min_images) + ")"};
+  auto C = PerImageBoresight(traj, ref, idx, delay_s);
+  if (!C.ok()) return C.error();
+  const std::vector<char> use = RobustInliers(C.value(), opts);
+  return MakeResult(FitFixed(C.value(), use), ref, idx, use);
+}
+
+Result<DelayResult> CalibrateDelay(const Trajectory& traj, const std::vector<ReferencePair>& ref,
+                                   const DelayOptions& opts) {
+  std::string why;
+  if (!opts.Validate(&why)) return Error{"", 0, "delay options", why};
+  const std::vector<int> idx = CentralImages(ref, opts.boresight.central_fraction);
+  if (static_cast<int>(idx.size()) < opts.boresight.min_images)
+    return Error{"", 0, "reference", "too few central reference images for the delay scan"};
+  DelayResult out;
+  const int n = static_cast<int>(std::floor((opts.max_s - opts.min_s) / opts.step_s + 1e-9)) + 1;
+  int best = -1;
+  std::vector<char> best_use;
+  for (int k = 0; k < n; ++k) {
+    const double d = opts.min_s + k * opts.step_s;
+    auto C = PerImageBoresight(traj, ref, idx, d);
+    if (!C.ok()) return C.error();
+    const std::vector<char> use = RobustInliers(C.value(), opts.boresight);
+    const Fit f = FitFixed(C.value(), use);
+    out.scan_delay_s.push_back(d);
+    out.scan_cost_rad2.push_back(f.std.squaredNorm());
+    if (best < 0 || out.scan_cost_rad2.back() < out.scan_cost_rad2[best]) best = k, best_use = use;
+  }
+  // Refinement with the inlier set of the scan minimum (a smooth function of Δ).
+  auto cost = [&](double d) -> double {
+    auto C = PerImageBoresight(traj, ref, idx, d);
+    if (!C.ok()) return 1e300;
+    return FitFixed(C.value(), best_use).std.squaredNorm();
+  };
+  double a = std::max(opts.min_s, out.scan_delay_s[best] - opts.step_s);
+  double b = std::min(opts.max_s, out.scan_delay_s[best] + opts.step_s);
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double x1 = b - g * (b - a), x2 = a + g * (b - a);
+  double f1 = cost(x1), f2 = cost(x2);
+  while (b - a > opts.tolerance_s) {
+    if (f1 < f2) {
+      b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a), f1 = cost(x1);
+    } else {
+      a = x1, x1 = x2, f1 = f2, x2 = a + g * (b - a), f2 = cost(x2);
+    }
+  }
+  out.delay_s = 0.5 * (a + b);
+  // Sigma from the curvature (docs/photo.md §4.3): cost = 3 s_n^2 + A (Δ - Δ0)^2,
+  // A = sum|ω_i - ω̄|^2 / (n - 1), var(Δ0) = s_n^2 / (A (n - 1)).
+  const double h = std::max(opts.step_s, 1e-3);
+  const double c0 = cost(out.delay_s), cp = cost(out.delay_s + h), cm = cost(out.delay_s - h);
+  const double A = (cp + cm - 2.0 * c0) / (2.0 * h * h);
+  int nu = 0;
+  for (char u : best_use) nu += u;
+  out.sigma_s = (A > 0.0 && nu > 1) ? std::sqrt(std::max(c0, 0.0) / 3.0 / (A * (nu - 1))) : 0.0;
+  auto C = PerImageBoresight(traj, ref, idx, out.delay_s);
+  if (!C.ok()) return C.error();
+  const std::vector<char> use = RobustInliers(C.value(), opts.boresight);
+  out.boresight = MakeResult(FitFixed(C.value(), use), ref, idx, use);
+  return out;
+}
+
+Result<LeverArmCheck> CheckLeverArm(const Trajectory& traj, const std::vector<ReferencePair>& ref, const Camera& cam) {
+  LeverArmCheck c;
+  std::vector<Eigen::Vector3d> rb;
+  const int64_t d = SecondsToNs(cam.delay_s);
+  for (const auto& r : ref) {
+    auto pose = InterpolatePose(traj, r.event.t + d);
+    if (!pose.ok()) {
+      Error e = pose.error();
+      e.field = "photo_id " + r.event.photo_id;
+      return e;
+    }
+    const auto& p = pose.value();
+    const Eigen::Matrix3d C_e_l = geodesy::C_e_l(p.lat_rad, p.lon_rad);
+    const Eigen::Matrix3d C_e_b = C_e_l * p.C_l_b;
+    const Eigen::Vector3d pred = geodesy::EcefFromGeodetic({p.lat_rad, p.lon_rad, p.h_m}) + C_e_b * cam.l_bc_b;
+    const Eigen::Vector3d res_e = r.reference.r_ec_e - pred;
+    rb.push_back(C_e_b.transpose() * res_e);
+    c.mean_l_m += C_e_l.transpose() * res_e;
+  }
+  c.n = static_cast<int>(rb.size());
+  if (c.n == 0) return Error{"", 0, "reference", "no reference images"};
+  for (const auto& v : rb) c.mean_b_m += v;
+  c.mean_b_m /= c.n;
+  c.mean_l_m /= c.n;
+  if (c.n > 1) {
+    for (const auto& v : rb) c.std_b_m += (v - c.mean_b_m).cwiseAbs2();
+    c.std_b_m = (c.std_b_m / (c.n - 1)).cwiseSqrt();
+  }
+  return c;
+}
+
+}  // namespace dgpos::photo

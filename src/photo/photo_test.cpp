@@ -1,0 +1,506 @@
+// Tests of the photo module: ω-φ-κ, camera model, EO, calibration, georeferencing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "dgpos/core/rotation.hpp"
+#include "dgpos/core/units.hpp"
+#include "dgpos/geodesy/wgs84.hpp"
+#include "dgpos/photo/calibration.hpp"
+#include "dgpos/photo/camera.hpp"
+#include "dgpos/photo/exterior_orientation.hpp"
+#include "dgpos/photo/georef.hpp"
+#include "test_flight.hpp"
+
+namespace dgpos::photo {
+namespace {
+
+using testing::FlightSpec;
+using testing::MakeFlight;
+
+MappingFrame MissionFrame(double lon0 = 6.46 * kDeg) {
+  return MappingFrame::FromDefinition(MappingFrame::MissionTmDefinition(lon0)).value();
+}
+
+Camera RmkCamera() {
+  Camera c;
+  c.focal_length_m = 0.1530;
+  c.principal_point_m = {0.012e-3, -0.008e-3};
+  c.distortion.k1 = -2.0e-9 * 1e6;  // -2e-9 mm^-2 (a few µm at the corners)
+  c.distortion.k2 = 1.0e-14 * 1e12;
+  c.distortion.p1 = 1e-7 * 1e3;
+  c.distortion.p2 = -2e-7 * 1e3;
+  c.l_bc_b = {0.12, -0.45, -0.30};
+  return c;
+}
+
+TEST(OmegaPhiKappa, RoundTripBothOrders) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-3.1, 3.1), uphi(-1.5, 1.5);
+  for (OpkOrder ord : {OpkOrder::kOmegaPhiKappa, OpkOrder::kKappaPhiOmega}) {
+    for (int i = 0; i < 500; ++i) {
+      const OmegaPhiKappa a{u(rng), uphi(rng), u(rng)};
+      const OmegaPhiKappa b = OpkFromRotation(RotationFromOpk(a, ord), ord);
+      EXPECT_NEAR(WrapPi(b.omega - a.omega), 0.0, 1e-12);
+      EXPECT_NEAR(b.phi - a.phi, 0.0, 1e-12);
+      EXPECT_NEAR(WrapPi(b.kappa - a.kappa), 0.0, 1e-12);
+    }
+    // At θ = 0 and tiny angles.
+    for (double t : {0.0, 1e-8}) {
+      const OmegaPhiKappa b = OpkFromRotation(RotationFromOpk({t, -t, 2 * t}, ord), ord);
+      EXPECT_NEAR(b.omega, t, 1e-15);
+      EXPECT_NEAR(b.phi, -t, 1e-15);
+      EXPECT_NEAR(b.kappa, 2 * t, 1e-15);
+    }
+  }
+}
+
+TEST(OmegaPhiKappa, OrdersAreTheDocumentedProducts) {
+  const OmegaPhiKappa a{0.1, -0.2, 0.3};
+  const Eigen::Matrix3d ex = R1(0.1) * R2(-0.2) * R3(0.3), rev = R3(0.3) * R2(-0.2) * R1(0.1);
+  EXPECT_LT((RotationFromOpk(a, OpkOrder::kOmegaPhiKappa) - ex).norm(), 1e-15);
+  EXPECT_LT((RotationFromOpk(a, OpkOrder::kKappaPhiOmega) - rev).norm(), 1e-15);
+  // Pix4D's closed forms (cam-to-world Rx Ry Rz): ω = atan2(-C23, C33), φ = asin(C13), κ = atan2(-C12, C11).
+  EXPECT_NEAR(std::atan2(-ex(1, 2), ex(2, 2)), 0.1, 1e-15);
+  EXPECT_NEAR(std::asin(ex(0, 2)), -0.2, 1e-15);
+  EXPECT_NEAR(std::atan2(-ex(0, 1), ex(0, 0)), 0.3, 1e-15);
+  // The two orders are different rotations.
+  EXPECT_GT((ex - rev).norm(), 0.01);
+}
+
+TEST(OmegaPhiKappa, ConvergenceIsSubtractedFromKappaInReversedOrder) {
+  // Thesis 6.3: with κ-φ-ω, C_m_c = R3(γ) C_l_c means κ_m = κ_l + γ (so κ_l = κ_m - γ).
+  const OmegaPhiKappa l{0.02, -0.03, 1.2};
+  const double gamma = 0.0123;
+  const OmegaPhiKappa m = OpkFromRotation(R3(gamma) * RotationFromOpk(l, OpkOrder::kKappaPhiOmega), OpkOrder::kKappaPhiOmega);
+  EXPECT_NEAR(m.kappa - gamma, l.kappa, 1e-15);
+  EXPECT_NEAR(m.omega, l.omega, 1e-15);
+  EXPECT_NEAR(m.phi, l.phi, 1e-15);
+  // In ω-φ-κ order the correction is not a pure κ shift for a tilted camera.
+  const OmegaPhiKappa m2 = OpkFromRotation(R3(gamma) * RotationFromOpk(l));
+  EXPECT_GT(std::abs(m2.omega - l.omega), 1e-6);
+}
+
+TEST(Camera, ZeroBoresightLevelFlightLooksDownImageXAlongFlight) {
+  Camera c;
+  for (double heading : {0.0, 0.7, 3.0}) {
+    const Eigen::Matrix3d C_l_b = C_l_b_FromRollPitchHeading({0.0, 0.0, heading});
+    const Eigen::Matrix3d C_l_c = C_l_b * C_b_c(c);
+    const Eigen::Vector3d view = C_l_c * Eigen::Vector3d(0, 0, -1);
+    EXPECT_LT((view - Eigen::Vector3d(0, 0, -1)).norm(), 1e-15);
+    const Eigen::Vector3d flight(std::sin(heading), std::cos(heading), 0.0);
+    EXPECT_LT((C_l_c * Eigen::Vector3d::UnitX() - flight).norm(), 1e-15);
+  }
+}
+
+TEST(Camera, BoresightAnglesAreAboutBodyAxes) {
+  Camera c;
+  c.boresight = {0.01, 0.0, 0.0};  // about x_b (right wing): the view tilts forward/back
+  EXPECT_LT((C_b_c(c) - R1(0.01) * C_b_c0()).norm(), 1e-15);
+  const OmegaPhiKappa b = BoresightFromC_b_c(C_b_c(RmkCamera()));
+  EXPECT_NEAR(b.omega, 0.0, 1e-15);
+  c.boresight = {0.001, -0.002, 0.003};
+  const OmegaPhiKappa r = BoresightFromC_b_c(C_b_c(c));
+  EXPECT_NEAR(r.omega, 0.001, 1e-15);
+  EXPECT_NEAR(r.phi, -0.002, 1e-15);
+  EXPECT_NEAR(r.kappa, 0.003, 1e-15);
+}
+
+TEST(Camera, DistortionRoundTrip) {
+  const Camera c = RmkCamera();
+  for (double x : {-0.11, -0.03, 0.0, 0.05, 0.115})
+    for (double y : {-0.115, 0.0, 0.02, 0.11}) {
+      const Eigen::Vector2d ideal(x, y);
+      const Eigen::Vector2d m = DistortAndShift(c, ideal);
+      EXPECT_LT((UndistortAndCentre(c, m) - ideal).norm(), 1e-12);
+    }
+  // Distortion of the model at the corner has the documented size: k1 r^3 ~ -5 µm at r = 0.16 m.
+  const Eigen::Vector2d corner(0.115, 0.115);
+  Camera k1only;
+  k1only.distortion.k1 = c.distortion.k1;
+  EXPECT_NEAR((DistortAndShift(k1only, corner) - corner).norm(), 2e-3 * std::pow(corner.norm(), 3), 1e-12);
+}
+
+TEST(Camera, ValidateNamesTheConstraint) {
+  Camera c;
+  std::string why;
+  EXPECT_TRUE(c.Validate(&why));
+  c.focal_length_m = 0;
+  EXPECT_FALSE(c.Validate(&why));
+  EXPECT_NE(why.find("focal_length"), std::string::npos);
+  c = Camera{};
+  c.boresight.kappa = 0.5;
+  EXPECT_FALSE(c.Validate(&why));
+  EXPECT_NE(why.find("boresight"), std::string::npos);
+}
+
+TEST(MappingFrame, TmAndConvergenceAgainstPyproj) {
+  std::ifstream f(std::string(DGPOS_SOURCE_DIR) + "/data/golden/photo/tm_pyproj.csv");
+  ASSERT_TRUE(f.good());
+  const MappingFrame m = MissionFrame(6.46 * kDeg);
+  std::string line;
+  int n = 0;
+  while (std::getline(f, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == 'l') continue;
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream s(line);
+    double lat, lon, e, nn, g, gfd;
+    s >> lat >> lon >> e >> nn >> g >> gfd;
+    const auto p = m.Forward(lat * kDeg, lon * kDeg);
+    EXPECT_NEAR(p.easting, e, 1e-4) << line;
+    EXPECT_NEAR(p.northing, nn, 1e-4) << line;
+    const double gamma = m.Convergence(lat * kDeg, lon * kDeg);
+    EXPECT_NEAR(gamma, g * kDeg, 2e-9) << line;
+    EXPECT_NEAR(gamma, gfd * kDeg, 1e-7) << line;
+    ++n;
+  }
+  EXPECT_EQ(n, 8);
+}
+
+TEST(MappingFrame, C_m_lRotatesTrueNorthByConvergence) {
+  const MappingFrame m = MissionFrame();
+  const double lat = 50.9 * kDeg, lon = 6.50 * kDeg;  // east of the CM: grid north east of true north
+  const Eigen::Vector3d north_m = m.C_m_l(lat, lon) * Eigen::Vector3d::UnitY();
+  const double gamma = m.Convergence(lat, lon);
+  EXPECT_GT(gamma, 0.0);
+  // True north seen in grid axes points west of grid north by γ.
+  EXPECT_NEAR(std::atan2(north_m.x(), north_m.y()), -gamma, 1e-15);
+  // Finite-difference check with the projection itself: a 10 m step north.
+  const auto r = geodesy::RadiiOfCurvature(lat);
+  const auto p0 = m.Forward(lat, lon), p1 = m.Forward(lat + 10.0 / r.M, lon);
+  EXPECT_NEAR(std::atan2(p1.easting - p0.easting, p1.northing - p0.northing), -gamma, 1e-8);
+}
+
+TEST(ExteriorOrientation, LeverArmBoresightAndMapRoundTrip) {
+  FlightSpec fs;
+  fs.heading = 0.8;
+  const Trajectory tr = MakeFlight(fs);
+  Camera cam = RmkCamera();
+  cam.boresight = {0.1 * kDeg, -0.05 * kDeg, 0.2 * kDeg};
+  const MappingFrame m = MissionFrame();
+  const TrajectoryRecord& rec = tr.records[3000];
+  const ExteriorOrientation eo = EoFromPose(rec, cam, m);
+  // Lever arm: distance between IMU and camera centres equals |l_bc_b|.
+  const Eigen::Vector3d r_eb_e = geodesy::EcefFromGeodetic({rec.lat_rad, rec.lon_rad, rec.h_m});
+  EXPECT_NEAR((eo.r_ec_e - r_eb_e).norm(), cam.l_bc_b.norm(), 1e-9);
+  // Map -> ECEF round trip.
+  ExteriorOrientation back;
+  back.easting_m = eo.easting_m, back.northing_m = eo.northing_m, back.h_m = eo.h_m, back.opk_m = eo.opk_m;
+  CompleteEoFromMap(&back, m);
+  EXPECT_LT((back.r_ec_e - eo.r_ec_e).norm(), 1e-6);
+  EXPECT_LT(LogSO3(back.C_e_c.transpose() * eo.C_e_c).norm(), 1e-12);
+}
+
+TEST(ExteriorOrientation, InterpolatePoseMatchesAnalyticFlight) {
+  FlightSpec fs;
+  const Trajectory tr = MakeFlight(fs);
+  FlightSpec fine = fs;
+  fine.rate_hz = 1000.0;
+  const Trajectory ref = MakeFlight(fine);
+  for (int k : {1234, 55555, 99999}) {
+    const TrajectoryRecord& r = ref.records[k];  // between 100 Hz records
+    const TrajectoryRecord p = InterpolatePose(tr, r.t).value();
+    const Eigen::Vector3d d = geodesy::EnuOffset({r.lat_rad, r.lon_rad, r.h_m}, {p.lat_rad, p.lon_rad, p.h_m});
+    EXPECT_LT(d.norm(), 1e-4);  // 0.1 mm
+    EXPECT_LT(LogSO3(p.C_l_b.transpose() * r.C_l_b).norm(), 1.0 * kArcsec);
+  }
+}
+
+TEST(ExteriorOrientation, ThesisSynchronisationRuleOfThumb) {
+  // Thesis 6.2: 1 ms at 360 km/h (100 m/s) = 10 cm along track; at 10 deg/s, 1 ms = 36".
+  FlightSpec fs;
+  fs.speed = 100.0;
+  fs.osc_amp = 0.0;
+  fs.yaw_rate = 10.0 * kDeg;
+  fs.heading = 0.3;
+  const Trajectory tr = MakeFlight(fs);
+  Camera cam;
+  const MappingFrame m = MissionFrame();
+  std::vector<CameraEvent> ev{{"p1", tr.records[5000].t + 1234567}};
+  const auto a = ComputeExteriorOrientation(tr, ev, cam, m).value();
+  cam.delay_s = 1e-3;
+  const auto b = ComputeExteriorOrientation(tr, ev, cam, m).value();
+  EXPECT_NEAR((b[0].r_ec_e - a[0].r_ec_e).norm(), 0.100, 1e-4);
+  EXPECT_NEAR(LogSO3(a[0].C_e_c.transpose() * b[0].C_e_c).norm() / kArcsec, 36.0, 0.05);
+}
+
+TEST(ExteriorOrientation, OutsideTrajectoryIsAnErrorNamingThePhoto) {
+  const Trajectory tr = MakeFlight(FlightSpec{});
+  std::vector<CameraEvent> ev{{"IMG_9", tr.records.back().t + 1}};
+  auto r = ComputeExteriorOrientation(tr, ev, Camera{}, MissionFrame());
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().Message().find("IMG_9"), std::string::npos);
+}
+
+// A calibration block: 4 strips of the analytic flight, reference EO exact.
+struct Block {
+  Trajectory traj;
+  std::vector<CameraEvent> events;
+  std::vector<ExteriorOrientation> reference;
+};
+
+Block MakeBlock(const Camera& truth, const MappingFrame& m, double att_noise_rad = 0.0, uint32_t seed = 1) {
+  FlightSpec fs;
+  fs.duration_s = 400.0;
+  fs.heading = 1.2;
+  Block b;
+  b.traj = MakeFlight(fs);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  const int64_t step = SecondsToNs(3.9);
+  int k = 0;
+  for (GpsTime t = b.traj.records.front().t + 2 * kNsPerSec; t < b.traj.records.back().t - 2 * kNsPerSec;
+       t = t + step, ++k) {
+    const GpsTime t_exp = t + 1357;  // off the record grid
+    ExteriorOrientation eo = EoFromPose(InterpolatePose(b.traj, t_exp).value(), truth, m);
+    if (att_noise_rad > 0) {
+      eo.C_e_c = eo.C_e_c * ExpSO3(att_noise_rad * Eigen::Vector3d(nd(rng), nd(rng), nd(rng)));
+      CompleteEoFromEcef(&eo, m);
+    }
+    eo.photo_id = "P" + std::to_string(k);
+    b.reference.push_back(eo);
+    b.events.push_back({eo.photo_id, t_exp - SecondsToNs(truth.delay_s)});
+  }
+  return b;
+}
+
+TEST(Calibration, BoresightAndDelayFromErrorFreeReference) {
+  Camera truth = RmkCamera();
+  truth.boresight = {0.1 * kDeg, -0.07 * kDeg, 0.12 * kDeg};
+  truth.delay_s = 0.085;
+  const MappingFrame m = MissionFrame();
+  const Block b = MakeBlock(truth, m);
+  ASSERT_GT(b.events.size(), 80u);
+  const auto ref = MatchReference(b.events, b.reference).value();
+  const DelayResult d = CalibrateDelay(b.traj, ref).value();
+  EXPECT_NEAR(d.delay_s, 0.085, 1e-3);
+  EXPECT_NEAR(d.delay_s, 0.085, 1e-4);  // well below the requirement
+  const OmegaPhiKappa& e = d.boresight.boresight;
+  EXPECT_NEAR(e.omega, truth.boresight.omega, 1.0 * kArcsec);
+  EXPECT_NEAR(e.phi, truth.boresight.phi, 1.0 * kArcsec);
+  EXPECT_NEAR(e.kappa, truth.boresight.kappa, 1.0 * kArcsec);
+  // The scan (thesis Fig. 6.5) has its minimum at the scan node nearest 85 ms.
+  const auto it = std::min_element(d.scan_cost_rad2.begin(), d.scan_cost_rad2.end());
+  EXPECT_NEAR(d.scan_delay_s[it - d.scan_cost_rad2.begin()], 0.085, 0.0051);
+  // Boresight alone at the known delay is exact.
+  const BoresightResult br = CalibrateBoresight(b.traj, ref, 0.085).value();
+  EXPECT_LT(LogSO3(br.C_b_c.transpose() * C_b_c(truth)).norm(), 1e-3 * kArcsec);
+  EXPECT_EQ(br.n_rejected, 0);
+  EXPECT_LT(br.std_rad.maxCoeff(), 1e-3 * kArcsec);
+}
+
+TEST(Calibration, NoisyReferenceWithOutliersGivesHonestStd) {
+  Camera truth = RmkCamera();
+  truth.boresight = {0.1 * kDeg, 0.1 * kDeg, -0.1 * kDeg};
+  truth.delay_s = 0.085;
+  const MappingFrame m = MissionFrame();
+  Block b = MakeBlock(truth, m, 8.0 * kArcsec, 3);
+  // Two gross outliers (a mis-identified image).
+  for (int i : {40, 41}) {
+    b.reference[i].C_e_c = b.reference[i].C_e_c * ExpSO3(Eigen::Vector3d(0.05 * kDeg, 0, 0));
+    CompleteEoFromEcef(&b.reference[i], m);
+  }
+  const auto ref = MatchReference(b.events, b.reference).value();
+  const DelayResult d = CalibrateDelay(b.traj, ref).value();
+  EXPECT_NEAR(d.delay_s, 0.085, 3e-3);
+  EXPECT_GT(d.sigma_s, 0.0);
+  EXPECT_LT(std::abs(d.delay_s - 0.085), 4.0 * d.sigma_s + 1e-4);
+  const BoresightResult& br = d.boresight;
+  EXPECT_GE(br.n_rejected, 2);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(br.std_rad(k) / kArcsec, 8.0, 2.5);  // the injected scatter is recovered
+  }
+  const Eigen::Vector3d err = LogSO3(br.C_b_c * C_b_c(truth).transpose());
+  for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(err(k)), 4.0 * br.sigma_mean_rad(k) + 0.3 * kArcsec);
+}
+
+TEST(Calibration, LeverArmResidualCheck) {
+  const Camera truth = RmkCamera();
+  const MappingFrame m = MissionFrame();
+  const Block b = MakeBlock(truth, m);
+  Camera wrong = truth;
+  wrong.l_bc_b += Eigen::Vector3d(0.10, -0.05, 0.02);
+  const auto ref = MatchReference(b.events, b.reference).value();
+  const LeverArmCheck c = CheckLeverArm(b.traj, ref, wrong).value();
+  EXPECT_LT((c.mean_b_m + Eigen::Vector3d(0.10, -0.05, 0.02)).norm(), 1e-6);
+  EXPECT_LT(c.std_b_m.maxCoeff(), 1e-6);
+}
+
+TEST(Calibration, UnmatchedReferenceIsAnError) {
+  std::vector<CameraEvent> ev{{"A", GpsTime{1}}};
+  std::vector<ExteriorOrientation> ref(1);
+  ref[0].photo_id = "B";
+  auto r = MatchReference(ev, ref);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().what.find("'B'"), std::string::npos);
+}
+
+// Images of a ground point from a strip.
+struct Scene {
+  std::vector<ExteriorOrientation> eo;
+  Camera cam = RmkCamera();
+};
+
+Scene MakeScene(int n_images) {
+  FlightSpec fs;
+  fs.heading = 0.4;
+  const Trajectory tr = MakeFlight(fs);
+  Scene s;
+  s.cam.boresight = {0.1 * kDeg, 0.05 * kDeg, -0.2 * kDeg};
+  const MappingFrame m = MissionFrame();
+  for (int i = 0; i < n_images; ++i)
+    s.eo.push_back(EoFromPose(InterpolatePose(tr, tr.records[5700 + 400 * i].t).value(), s.cam, m));
+  return s;
+}
+
+TEST(Georef, CollinearityRoundTripProjectThenIntersect) {
+  const Scene s = MakeScene(4);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-300.0, 300.0), uh(60.0, 160.0);
+  // Ground points around the middle image's nadir.
+  const geodesy::Geodetic c{s.eo[1].lat_rad, s.eo[1].lon_rad, 0.0};
+  int tested = 0;
+  for (int k = 0; k < 200; ++k) {
+    geodesy::Geodetic g = geodesy::FromEnuOffset(c, {u(rng) + 100, u(rng), 0.0});
+    g.h = uh(rng);
+    const Eigen::Vector3d r = geodesy::EcefFromGeodetic(g);
+    std::vector<RayObservation> obs;
+    for (const auto& eo : s.eo) {
+      Eigen::Vector2d xy;
+      if (ProjectToImage(eo, s.cam, r, &xy) && InsideFormat(s.cam, xy)) obs.push_back({&eo, xy});
+    }
+    if (obs.size() < 2) continue;
+    const GroundPoint p = IntersectMultiRay(obs, s.cam).value();
+    EXPECT_LT((p.r_e - r).norm(), 1e-6);
+    EXPECT_LT(p.rms_residual_m, 1e-10);
+    Eigen::Vector3d r1;
+    ASSERT_TRUE(GeoreferenceSingleRay(*obs[0].eo, s.cam, obs[0].xy_m, g.h, &r1));
+    EXPECT_LT((r1 - r).norm(), 1e-6);
+    ++tested;
+  }
+  EXPECT_GT(tested, 100);
+}
+
+TEST(Georef, SingleRayOntoDem) {
+  const Scene s = MakeScene(1);
+  const MappingFrame m = MissionFrame();
+  // A tilted plane DEM: h = 100 + 0.02 (E - E0) - 0.01 (N - N0), exactly bilinear.
+  DemGrid dem;
+  const double E0 = s.eo[0].easting_m, N0 = s.eo[0].northing_m;
+  dem.e0 = E0 - 2000, dem.n0 = N0 - 2000, dem.de = dem.dn = 25.0, dem.ne = dem.nn = 161;
+  for (int j = 0; j < dem.nn; ++j)
+    for (int i = 0; i < dem.ne; ++i) {
+      const double e = dem.e0 + i * dem.de, n = dem.n0 + j * dem.dn;
+      dem.h.push_back(100.0 + 0.02 * (e - E0) - 0.01 * (n - N0));
+    }
+  for (const Eigen::Vector2d& xy : {Eigen::Vector2d(0.05, -0.08), Eigen::Vector2d(-0.1, 0.1), Eigen::Vector2d(0, 0)}) {
+    Eigen::Vector3d r;
+    ASSERT_TRUE(GeoreferenceSingleRayDem(s.eo[0], s.cam, xy, dem, m, 0.0, &r));
+    const geodesy::Geodetic g = geodesy::GeodeticFromEcef(r);
+    const auto gp = m.Forward(g.lat, g.lon);
+    EXPECT_NEAR(g.h, 100.0 + 0.02 * (gp.easting - E0) - 0.01 * (gp.northing - N0), 1e-3);
+    Eigen::Vector2d back;
+    ASSERT_TRUE(ProjectToImage(s.eo[0], s.cam, r, &back));
+    EXPECT_LT((back - xy).norm(), 1e-9);
+  }
+  double h;
+  EXPECT_FALSE(dem.Height(dem.e0 - 1, dem.n0, &h));
+}
+
+TEST(Georef, IntersectionStdMatchesMonteCarlo) {
+  const Scene s = MakeScene(4);
+  const geodesy::Geodetic g{s.eo[1].lat_rad + 2e-6, s.eo[1].lon_rad, 110.0};
+  const Eigen::Vector3d r = geodesy::EcefFromGeodetic(g);
+  std::vector<Eigen::Vector2d> truth_xy;
+  std::vector<const ExteriorOrientation*> imgs;
+  for (const auto& eo : s.eo) {
+    Eigen::Vector2d xy;
+    if (ProjectToImage(eo, s.cam, r, &xy) && InsideFormat(s.cam, xy)) truth_xy.push_back(xy), imgs.push_back(&eo);
+  }
+  ASSERT_GE(imgs.size(), 3u);
+  IntersectOptions o;
+  o.image_sigma_m = 5e-6;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> nd(0.0, o.image_sigma_m);
+  Eigen::Vector3d ss = Eigen::Vector3d::Zero(), sd;
+  const int n = 400;
+  const Eigen::Matrix3d C_l_e = geodesy::C_e_l(g.lat, g.lon).transpose();
+  for (int k = 0; k < n; ++k) {
+    std::vector<RayObservation> obs;
+    for (size_t i = 0; i < imgs.size(); ++i) obs.push_back({imgs[i], truth_xy[i] + Eigen::Vector2d(nd(rng), nd(rng))});
+    const GroundPoint p = IntersectMultiRay(obs, s.cam, o).value();
+    ss += (C_l_e * (p.r_e - r)).cwiseAbs2();
+    sd = p.sd_enu_m;
+  }
+  const Eigen::Vector3d emp = (ss / n).cwiseSqrt();
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(emp(k) / sd(k), 1.0, 0.15) << k;  // 400 samples: ±7% 2-sigma
+  EXPECT_GT(sd(2), sd(0));  // height is the weak component of a forward intersection
+}
+
+TEST(Georef, EoSdPropagatesIntoPointStd) {
+  Scene s = MakeScene(4);
+  const geodesy::Geodetic g{s.eo[1].lat_rad + 2e-6, s.eo[1].lon_rad, 110.0};
+  const Eigen::Vector3d r = geodesy::EcefFromGeodetic(g);
+  Eigen::Matrix<double, 6, 1> sd;
+  sd << 0.05, 0.05, 0.05, 10 * kArcsec, 10 * kArcsec, 10 * kArcsec;
+  std::vector<Eigen::Vector2d> xy0;
+  std::vector<int> idx;
+  for (size_t i = 0; i < s.eo.size(); ++i) {
+    s.eo[i].sd = sd;
+    Eigen::Vector2d xy;
+    if (ProjectToImage(s.eo[i], s.cam, r, &xy) && InsideFormat(s.cam, xy)) xy0.push_back(xy), idx.push_back(i);
+  }
+  ASSERT_GE(idx.size(), 3u);
+  std::vector<RayObservation> obs;
+  for (size_t i = 0; i < idx.size(); ++i) obs.push_back({&s.eo[idx[i]], xy0[i]});
+  IntersectOptions o;
+  const GroundPoint p = IntersectMultiRay(obs, s.cam, o).value();
+  // Monte Carlo over EO errors (positions in grid axes, angles of C_m_c).
+  const MappingFrame m = MissionFrame();
+  std::mt19937 rng(9);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  Eigen::Vector3d ss = Eigen::Vector3d::Zero();
+  const int n = 300;
+  const Eigen::Matrix3d C_l_e = geodesy::C_e_l(g.lat, g.lon).transpose();
+  for (int k = 0; k < n; ++k) {
+    std::vector<ExteriorOrientation> pert;
+    for (int i : idx) {
+      ExteriorOrientation e = s.eo[i];
+      e.easting_m += sd(0) * nd(rng), e.northing_m += sd(1) * nd(rng), e.h_m += sd(2) * nd(rng);
+      e.opk_m.omega += sd(3) * nd(rng), e.opk_m.phi += sd(4) * nd(rng), e.opk_m.kappa += sd(5) * nd(rng);
+      CompleteEoFromMap(&e, m);
+      pert.push_back(e);
+    }
+    std::vector<RayObservation> ob2;
+    for (size_t i = 0; i < idx.size(); ++i) ob2.push_back({&pert[i], xy0[i]});
+    o.include_eo_sd = false;
+    const GroundPoint q = IntersectMultiRay(ob2, s.cam, o).value();
+    ss += (C_l_e * (q.r_e - r)).cwiseAbs2();
+  }
+  const Eigen::Vector3d emp = (ss / n).cwiseSqrt();
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(emp(k) / p.sd_enu_m(k), 1.0, 0.2) << k;
+}
+
+TEST(Georef, CheckPointStatistics) {
+  const std::vector<Eigen::Vector3d> d{{1, -2, 0}, {3, 2, 0}, {-1, 0, 4}};
+  const CheckPointStats s = StatisticsOfDifferences(d);
+  EXPECT_EQ(s.n, 3);
+  EXPECT_NEAR(s.mean.x(), 1.0, 1e-15);
+  EXPECT_NEAR(s.std.x(), 2.0, 1e-15);
+  EXPECT_NEAR(s.rms.x(), std::sqrt(11.0 / 3.0), 1e-15);
+  EXPECT_NEAR(s.max_dev.y(), 2.0, 1e-15);
+  EXPECT_NEAR(s.max_dev.z(), 4.0, 1e-15);
+  // ECEF version: a 1 m east offset at the reference point.
+  const geodesy::Geodetic g{50.9 * kDeg, 6.46 * kDeg, 100.0};
+  const Eigen::Vector3d ref = geodesy::EcefFromGeodetic(g);
+  const Eigen::Vector3d comp = ref + geodesy::C_e_l(g.lat, g.lon).col(0);
+  const CheckPointStats c = CheckPointStatistics({comp}, {ref});
+  EXPECT_NEAR(c.mean.x(), 1.0, 1e-9);
+  EXPECT_NEAR(c.mean.y(), 0.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace dgpos::photo
