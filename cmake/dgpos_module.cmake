@@ -32,8 +32,9 @@ function(dgpos_module NAME)
     target_link_libraries(dgpos_${NAME}_tests PRIVATE dgpos_${NAME} GTest::gtest GTest::gtest_main GTest::gmock)
     target_compile_definitions(dgpos_${NAME}_tests PRIVATE
       DGPOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" DGPOS_SHARED_DIR="${DGPOS_SHARED_DIR}")
-    gtest_discover_tests(dgpos_${NAME}_tests DISCOVERY_TIMEOUT 60
-      PROPERTIES LABELS "unit;${NAME}" ENVIRONMENT "DGPOS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    # Test names are prefixed by the module ("signal.FirDesign.Remez"): `ctest -R '^signal\.'`.
+    gtest_discover_tests(dgpos_${NAME}_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "${NAME}."
+      PROPERTIES LABELS unit ENVIRONMENT "DGPOS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   endif()
   if(DGPOS_FUZZ)
     foreach(f ${fuzzers})
