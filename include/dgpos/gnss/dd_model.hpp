@@ -21,7 +21,7 @@ namespace dgpos::gnss {
 
 /// Measurement noise and selection for the DD model.
 struct DdOptions {
-  double elevation_mask_rad = 15.0 * 3.14159265358979323846 / 180.0;
+  double elevation_mask_rad = 10.0 * 3.14159265358979323846 / 180.0;
   /// Undifferenced zenith sigmas [m]; elevation model σ²(el) = σ0² (1 + 1/sin²el) / 2
   /// (= σ0² at zenith). Table 5.1 gives code 0.6 m, phase 3 mm for the thesis receivers.
   double code_sigma_m = 0.3;

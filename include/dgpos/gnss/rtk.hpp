@@ -12,6 +12,7 @@
 #include "dgpos/gnss/dd_model.hpp"
 #include "dgpos/gnss/ephemeris.hpp"
 #include "dgpos/gnss/observation.hpp"
+#include "dgpos/core/trajectory.hpp"
 #include "dgpos/gnss/spp.hpp"
 
 namespace dgpos::gnss {
@@ -85,5 +86,9 @@ std::vector<RtkEpochResult> ProcessRtk(const ObsData& rover, const ObsData& base
 /// Combine forward and backward results of the same epochs (matched by time).
 std::vector<RtkEpochResult> CombineForwardBackward(const std::vector<RtkEpochResult>& fwd,
                                                    const std::vector<RtkEpochResult>& bwd);
+
+/// Results as loose-coupling fixes (geodetic, ENU sigmas, Q, ns, ratio); epochs with
+/// quality 0 are left out.
+GnssSolution ToGnssSolution(const std::vector<RtkEpochResult>& r);
 
 }  // namespace dgpos::gnss

@@ -1,0 +1,93 @@
+// dgpos rtk: DD carrier-phase positioning of a rover against a base (RTKLIB .pos output).
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+#include "command.hpp"
+#include "dgpos/core/units.hpp"
+#include "dgpos/gnss/rtk.hpp"
+#include "dgpos/io/gnss_solution_io.hpp"
+#include "dgpos/io/progress.hpp"
+#include "dgpos/io/rinex.hpp"
+
+namespace {
+
+struct Opts {
+  std::string rover, base, out, mode = "kinematic", direction = "combined", base_xyz, exclude;
+  std::vector<std::string> nav;
+  double elevation_mask_deg = 10.0, ratio = 3.0, code_sigma = 0.3, phase_sigma = 0.003;
+  bool no_l2 = false, no_hold = false;
+};
+
+bool ParseXyz(const std::string& s, Eigen::Vector3d* v) {
+  std::istringstream is(s);
+  char c1 = 0, c2 = 0;
+  return static_cast<bool>(is >> (*v)(0) >> c1 >> (*v)(1) >> c2 >> (*v)(2)) && c1 == ',' && c2 == ',';
+}
+
+}  // namespace
+
+DGPOS_COMMAND("rtk", "DD carrier-phase (RTK) positioning of a rover against a base: RINEX in, RTKLIB .pos out",
+              [](CLI::App& sub) {
+  auto o = std::make_shared<Opts>();
+  sub.add_option("--rover", o->rover, "Rover RINEX observation file")->required();
+  sub.add_option("--base", o->base, "Base RINEX observation file")->required();
+  sub.add_option("--nav", o->nav, "RINEX navigation file (repeatable)")->required();
+  sub.add_option("--base-xyz", o->base_xyz, "Base antenna ECEF X,Y,Z [m]")->required();
+  sub.add_option("--mode", o->mode, "kinematic|static");
+  sub.add_option("--direction", o->direction, "forward|backward|combined (default combined)");
+  sub.add_option("--elevation-mask", o->elevation_mask_deg, "Elevation mask [deg] (default 10)");
+  sub.add_option("--ratio", o->ratio, "Ratio-test threshold (default 3)");
+  sub.add_option("--code-sigma", o->code_sigma, "Zenith code sigma [m] (default 0.3)");
+  sub.add_option("--phase-sigma", o->phase_sigma, "Zenith phase sigma [m] (default 0.003)");
+  sub.add_option("--exclude", o->exclude, "Satellites to exclude, e.g. G05,G12");
+  sub.add_flag("--no-l2", o->no_l2, "Use L1 only");
+  sub.add_flag("--no-hold", o->no_hold, "Disable fix-and-hold");
+  sub.add_option("--out", o->out, "Output RTKLIB .pos file")->required();
+  return dgpos::cli::Runner([o]() {
+    using namespace dgpos;
+    gnss::RtkOptions opt;
+    if (o->mode == "kinematic") opt.mode = gnss::RtkMode::kKinematic;
+    else if (o->mode == "static") opt.mode = gnss::RtkMode::kStatic;
+    else return cli::UsageError("rtk", "--mode must be kinematic or static");
+    if (o->direction == "forward") opt.direction = gnss::RtkDirection::kForward;
+    else if (o->direction == "backward") opt.direction = gnss::RtkDirection::kBackward;
+    else if (o->direction == "combined") opt.direction = gnss::RtkDirection::kCombined;
+    else return cli::UsageError("rtk", "--direction must be forward, backward or combined");
+    Eigen::Vector3d r_base_e;
+    if (!ParseXyz(o->base_xyz, &r_base_e) || r_base_e.norm() < 6.0e6 || r_base_e.norm() > 6.5e6)
+      return cli::UsageError("rtk", "--base-xyz must be X,Y,Z in metres near the Earth's surface");
+    opt.dd.elevation_mask_rad = o->elevation_mask_deg * kDeg;
+    opt.spp.elevation_mask_rad = o->elevation_mask_deg * kDeg;
+    opt.dd.code_sigma_m = o->code_sigma;
+    opt.dd.phase_sigma_m = o->phase_sigma;
+    opt.dd.use_l2 = !o->no_l2;
+    opt.ratio_threshold = o->ratio;
+    opt.fix_and_hold = !o->no_hold;
+    if (!o->exclude.empty()) {
+      std::stringstream ss(o->exclude);
+      std::string tok;
+      while (std::getline(ss, tok, ',')) {
+        if (tok.size() < 2 || !gnss::IsSystemLetter(tok[0])) return cli::UsageError("rtk", "bad --exclude entry '" + tok + "'");
+        opt.dd.excluded.push_back(gnss::SatId{static_cast<gnss::System>(tok[0]), std::atoi(tok.c_str() + 1)});
+      }
+      opt.spp.excluded = opt.dd.excluded;
+    }
+    std::string why;
+    if (!opt.Validate(&why)) return cli::UsageError("rtk", why);
+    const auto rover = io::ReadRinexObs(o->rover).value();
+    const auto base = io::ReadRinexObs(o->base).value();
+    gnss::NavData nav;
+    for (const auto& n : o->nav) io::MergeNav(io::ReadRinexNav(n).value(), &nav);
+    ProgressBar bar("rtk", !cli::Globals().quiet);
+    const auto res = gnss::ProcessRtk(rover, base, nav, r_base_e, opt, bar.fn());
+    bar.Finish();
+    auto w = io::WriteRtklibPos(o->out, gnss::ToGnssSolution(res), "dgpos rtk");
+    if (!w) throw DataError(w.error());
+    int nfix = 0;
+    for (const auto& e : res) nfix += e.quality == 1;
+    std::fprintf(stderr, "dgpos rtk: %zu epochs, %d fixed (%.1f %%)\n", res.size(), nfix,
+                 res.empty() ? 0.0 : 100.0 * nfix / static_cast<double>(res.size()));
+    return 0;
+  });
+});

@@ -1,0 +1,389 @@
+// DD carrier-phase Kalman filter with LAMBDA ambiguity resolution (docs/gnss.md §6-8).
+#include "dgpos/gnss/rtk.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include <Eigen/Dense>
+
+#include "dgpos/core/units.hpp"
+#include "dgpos/geodesy/wgs84.hpp"
+#include "dgpos/gnss/lambda.hpp"
+
+namespace dgpos::gnss {
+
+bool RtkOptions::Validate(std::string* why) const {
+  if (!dd.Validate(why) || !spp.Validate(why)) return false;
+  auto fail = [&](const char* w) {
+    if (why) *why = w;
+    return false;
+  };
+  if (!(accel_psd >= 0.0)) return fail("accel_psd must be >= 0");
+  if (!(amb_init_sigma_cyc > 0.0)) return fail("amb_init_sigma must be > 0");
+  if (!(ratio_threshold >= 1.0)) return fail("ratio threshold must be >= 1");
+  if (min_fix_dd < 1) return fail("min_fix_dd must be >= 1");
+  if (!(max_age_s >= 0.0)) return fail("max_age must be >= 0");
+  return true;
+}
+
+RtkFilter::RtkFilter(const RtkOptions& opt) : opt_(opt), rover_slip_(opt.slip), base_slip_(opt.slip) {
+  x_ = Eigen::VectorXd::Zero(6);
+  P_ = Eigen::MatrixXd::Identity(6, 6);
+}
+
+int RtkFilter::StateIndex(const AmbKey& k) const {
+  for (int i = 0; i < static_cast<int>(amb_.size()); ++i)
+    if (amb_[i] == k) return 6 + i;
+  return -1;
+}
+
+void RtkFilter::RemoveState(int idx) {
+  const int n = static_cast<int>(x_.size());
+  const int keep = n - 1;
+  Eigen::VectorXd x(keep);
+  Eigen::MatrixXd P(keep, keep);
+  std::vector<int> map;
+  for (int i = 0; i < n; ++i)
+    if (i != idx) map.push_back(i);
+  for (int i = 0; i < keep; ++i) {
+    x(i) = x_(map[i]);
+    for (int j = 0; j < keep; ++j) P(i, j) = P_(map[i], map[j]);
+  }
+  x_ = x;
+  P_ = P;
+  amb_.erase(amb_.begin() + (idx - 6));
+}
+
+void RtkFilter::AddOrResetAmbiguity(const AmbKey& k, double value_cyc) {
+  int idx = StateIndex(k);
+  if (idx < 0) {
+    const int n = static_cast<int>(x_.size());
+    x_.conservativeResize(n + 1);
+    P_.conservativeResize(n + 1, n + 1);
+    amb_.push_back(k);
+    idx = n;
+  }
+  x_(idx) = value_cyc;
+  P_.row(idx).setZero();
+  P_.col(idx).setZero();
+  P_(idx, idx) = opt_.amb_init_sigma_cyc * opt_.amb_init_sigma_cyc;
+  held_.erase(k);
+}
+
+void RtkFilter::Predict(double dt) {
+  const double adt = std::abs(dt);
+  if (opt_.mode == RtkMode::kStatic) {
+    x_.segment<3>(3).setZero();
+    P_.block(3, 0, 3, P_.cols()).setZero();
+    P_.block(0, 3, P_.rows(), 3).setZero();
+    P_.block<3, 3>(3, 3) = 1e-12 * Eigen::Matrix3d::Identity();
+  } else {
+    const int n = static_cast<int>(x_.size());
+    Eigen::MatrixXd F = Eigen::MatrixXd::Identity(n, n);
+    F.block<3, 3>(0, 3) = dt * Eigen::Matrix3d::Identity();
+    x_.head<3>() += dt * x_.segment<3>(3);
+    P_ = F * P_ * F.transpose();
+    const double q = opt_.accel_psd;
+    P_.block<3, 3>(0, 0) += q * adt * adt * adt / 3.0 * Eigen::Matrix3d::Identity();
+    P_.block<3, 3>(0, 3) += q * dt * dt / 2.0 * Eigen::Matrix3d::Identity();
+    P_.block<3, 3>(3, 0) += q * dt * dt / 2.0 * Eigen::Matrix3d::Identity();
+    P_.block<3, 3>(3, 3) += q * adt * Eigen::Matrix3d::Identity();
+  }
+  for (int i = 6; i < static_cast<int>(x_.size()); ++i) P_(i, i) += opt_.amb_process_noise_cyc2ps * adt;
+}
+
+RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, const NavData& nav,
+                                 const Eigen::Vector3d& r_base_e) {
+  RtkEpochResult res;
+  res.t = rover.t;
+  res.age_s = SecondsBetween(rover.t, base.t);
+  const SppSolution spp = SinglePointPosition(rover, nav, opt_.spp, initialised_ ? Eigen::Vector3d(x_.head<3>()) : Eigen::Vector3d::Zero());
+  const auto slips_r = rover_slip_.Update(rover);
+  const auto slips_b = base_slip_.Update(base);
+  if (!initialised_) {
+    if (!spp.ok) return res;
+    x_.head<3>() = spp.r_e;
+    x_.segment<3>(3) = spp.valid_velocity && opt_.mode == RtkMode::kKinematic ? spp.v_e : Eigen::Vector3d::Zero();
+    P_.topLeftCorner(6, 6) = Eigen::MatrixXd::Identity(6, 6) * 100.0;
+    P_.block<3, 3>(0, 0) = 30.0 * 30.0 * Eigen::Matrix3d::Identity();
+    initialised_ = true;
+    t_prev_ = rover.t;
+  }
+  const double dt = SecondsBetween(rover.t, t_prev_);
+  Predict(dt);
+  t_prev_ = rover.t;
+  // Kinematic: a large position random walk can leave the filter far from SPP after a
+  // long outage; re-seed the position from SPP when the filter's sigma exceeds 30 m.
+  if (spp.ok && P_.block<3, 3>(0, 0).trace() > 3 * 900.0) {
+    x_.head<3>() = spp.r_e;
+    P_.block(0, 0, 3, P_.cols()).setZero();
+    P_.block(0, 0, P_.rows(), 3).setZero();
+    P_.block<3, 3>(0, 0) = 900.0 * Eigen::Matrix3d::Identity();
+  }
+
+  DdEpoch dd = DdEpoch::Build(rover, base, nav, r_base_e, opt_.dd);
+  res.num_sats = static_cast<int>(dd.sats().size());
+  // Slip flags per SD ambiguity (either receiver).
+  std::set<AmbKey> slipped;
+  auto mark = [&](const ObsEpoch& e, const std::vector<std::array<bool, 2>>& s) {
+    for (size_t i = 0; i < e.sats.size(); ++i)
+      for (int f = 0; f < 2; ++f)
+        if (s[i][f]) slipped.insert(AmbKey{e.sats[i].sat, f});
+  };
+  mark(rover, slips_r);
+  mark(base, slips_b);
+  // Ambiguity states: add new, reset slipped, drop long-unseen.
+  for (const auto& s : dd.sats())
+    for (int f = 0; f < 2; ++f) {
+      if (!s.has_phase[f]) continue;
+      const AmbKey k{s.sat, f};
+      const double init = s.has_code[f] ? (s.sd_phase_m[f] - s.sd_code_m[f]) / Wavelength(f)
+                                        : (s.sd_phase_m[f] - s.sd_code_m[0]) / Wavelength(f);
+      if (StateIndex(k) < 0 || slipped.count(k)) AddOrResetAmbiguity(k, init);
+      amb_last_seen_[k] = rover.t;
+    }
+  for (int i = static_cast<int>(amb_.size()) - 1; i >= 0; --i) {
+    const auto it = amb_last_seen_.find(amb_[i]);
+    if (it == amb_last_seen_.end() || std::abs(SecondsBetween(rover.t, it->second)) > opt_.slip.max_gap_s) {
+      held_.erase(amb_[i]);
+      RemoveState(6 + i);
+    }
+  }
+
+  // Measurement update (one EKF pass; the model is re-evaluated at the predicted position).
+  // Phase outliers (undetected slips) are removed and their ambiguity reset, then redone.
+  DdLinearization lin;
+  for (int pass = 0; pass < 3; ++pass) {
+    lin = dd.Linearize(x_.head<3>());
+    const int m = static_cast<int>(lin.rows.size());
+    if (m == 0) break;
+    const int n = static_cast<int>(x_.size());
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m, n);
+    Eigen::VectorXd v = lin.residual_m;
+    H.leftCols(3) = lin.H_r_e;
+    for (int k = 0; k < m; ++k) {
+      const DdRow& r = lin.rows[k];
+      if (!r.is_phase) continue;
+      const int i = StateIndex(r.amb_sat), j = StateIndex(r.amb_ref);
+      const double lam = Wavelength(r.freq);
+      H(k, i) += lam;
+      H(k, j) -= lam;
+      v(k) -= lam * (x_(i) - x_(j));
+    }
+    const Eigen::MatrixXd PHt = P_ * H.transpose();
+    const Eigen::MatrixXd S = H * PHt + lin.R;
+    // Outlier test on phase rows: normalised innovation and an absolute gate.
+    bool bad = false;
+    if (pass < 2) {
+      for (int k = 0; k < m; ++k) {
+        if (!lin.rows[k].is_phase) continue;
+        if (std::abs(v(k)) > std::max(opt_.innovation_gate_m, 6.0 * std::sqrt(S(k, k)))) {
+          const DdRow& r = lin.rows[k];
+          const AmbKey key = r.amb_sat;
+          const auto& sat = dd.sats()[r.sat_index];
+          const double init = (sat.sd_phase_m[r.freq] - sat.sd_code_m[sat.has_code[r.freq] ? r.freq : 0]) / Wavelength(r.freq);
+          AddOrResetAmbiguity(key, init);
+          bad = true;
+        }
+      }
+    }
+    if (bad) continue;
+    const Eigen::LDLT<Eigen::MatrixXd> Sl(S);
+    const Eigen::MatrixXd K = Sl.solve(PHt.transpose()).transpose();
+    x_ += K * v;
+    const Eigen::MatrixXd IKH = Eigen::MatrixXd::Identity(n, n) - K * H;
+    P_ = IKH * P_ * IKH.transpose() + K * lin.R * K.transpose();
+    P_ = 0.5 * (P_ + P_.transpose());
+    break;
+  }
+  res.r_e = x_.head<3>();
+  res.v_e = x_.segment<3>(3);
+  res.cov_r_e = P_.block<3, 3>(0, 0);
+  int nphase = 0;
+  for (const auto& r : lin.rows) nphase += r.is_phase ? 1 : 0;
+  res.num_dd = nphase;
+  res.quality = lin.rows.empty() ? (spp.ok ? 5 : 0) : 2;
+  if (lin.rows.empty() && spp.ok) {
+    res.r_e = spp.r_e;
+    res.cov_r_e = spp.cov_r_e;
+  }
+
+  // Doppler velocity as a measurement of v (kinematic).
+  if (opt_.mode == RtkMode::kKinematic && spp.valid_velocity) {
+    const int n = static_cast<int>(x_.size());
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(3, n);
+    H.block<3, 3>(0, 3) = Eigen::Matrix3d::Identity();
+    const Eigen::Matrix3d R = 0.05 * 0.05 * Eigen::Matrix3d::Identity();
+    const Eigen::MatrixXd PHt = P_ * H.transpose();
+    const Eigen::Matrix3d S = H * PHt + R;
+    const Eigen::MatrixXd K = PHt * S.inverse();
+    x_ += K * (spp.v_e - x_.segment<3>(3));
+    P_ = (Eigen::MatrixXd::Identity(n, n) - K * H) * P_;
+    P_ = 0.5 * (P_ + P_.transpose());
+    res.v_e = x_.segment<3>(3);
+  }
+
+  // Ambiguity resolution on the DD combinations of the SD states.
+  std::vector<std::pair<int, int>> dd_pairs;  // (state of sat, state of ref)
+  for (const auto& r : lin.rows) {
+    if (!r.is_phase) continue;
+    const auto& sat = dd.sats()[r.sat_index];
+    if (sat.elevation_rad < opt_.dd.elevation_mask_rad) continue;
+    dd_pairs.push_back({StateIndex(r.amb_sat), StateIndex(r.amb_ref)});
+  }
+  const int nd = static_cast<int>(dd_pairs.size());
+  if (nd >= opt_.min_fix_dd) {
+    const int n = static_cast<int>(x_.size());
+    Eigen::MatrixXd T = Eigen::MatrixXd::Zero(nd, n);
+    for (int k = 0; k < nd; ++k) {
+      T(k, dd_pairs[k].first) = 1.0;
+      T(k, dd_pairs[k].second) = -1.0;
+    }
+    const Eigen::VectorXd a = T * x_;
+    const Eigen::MatrixXd Qa = T * P_ * T.transpose();
+    auto lr = Lambda(a, 0.5 * (Qa + Qa.transpose()), 2);
+    if (lr.ok()) {
+      res.ratio = RatioTestValue(lr.value());
+      if (res.ratio >= opt_.ratio_threshold) {
+        const Eigen::VectorXd& z = lr.value().candidates[0];
+        const Eigen::MatrixXd Pxa = P_ * T.transpose();
+        const Eigen::LDLT<Eigen::MatrixXd> Ql(Qa);
+        const Eigen::VectorXd xf = x_ - Pxa * Ql.solve(a - z);
+        const Eigen::MatrixXd Pf = P_ - Pxa * Ql.solve(Pxa.transpose());
+        res.r_e = xf.head<3>();
+        res.v_e = xf.segment<3>(3);
+        res.cov_r_e = Pf.block<3, 3>(0, 0);
+        res.quality = 1;
+        if (opt_.fix_and_hold) {
+          // Hold: the fixed DDs as pseudo-measurements of the SD states.
+          const Eigen::MatrixXd Rh = opt_.hold_sigma_cyc * opt_.hold_sigma_cyc * Eigen::MatrixXd::Identity(nd, nd);
+          const Eigen::MatrixXd PHt = P_ * T.transpose();
+          const Eigen::MatrixXd S = T * PHt + Rh;
+          const Eigen::MatrixXd K = S.ldlt().solve(PHt.transpose()).transpose();
+          x_ += K * (z - a);
+          P_ = (Eigen::MatrixXd::Identity(n, n) - K * T) * P_;
+          P_ = 0.5 * (P_ + P_.transpose());
+        }
+      }
+    }
+  }
+  return res;
+}
+
+namespace {
+
+// Base epoch nearest to t within max_age (index, or -1).
+int PairBase(const ObsData& base, GpsTime t, double max_age_s, size_t* hint) {
+  size_t i = std::min(*hint, base.epochs.empty() ? 0 : base.epochs.size() - 1);
+  while (i + 1 < base.epochs.size() && base.epochs[i + 1].t <= t) ++i;
+  while (i > 0 && base.epochs[i].t > t) --i;
+  *hint = i;
+  int best = -1;
+  double bd = 1e300;
+  for (size_t k = (i > 0 ? i - 1 : 0); k < std::min(base.epochs.size(), i + 2); ++k) {
+    const double d = std::abs(SecondsBetween(t, base.epochs[k].t));
+    if (d < bd) {
+      bd = d;
+      best = static_cast<int>(k);
+    }
+  }
+  return bd <= max_age_s ? best : -1;
+}
+
+std::vector<RtkEpochResult> RunPass(const ObsData& rover, const ObsData& base, const NavData& nav,
+                                    const Eigen::Vector3d& r_base_e, const RtkOptions& opt, bool backward,
+                                    const std::function<void(double)>& progress, double p0, double p1) {
+  RtkFilter f(opt);
+  std::vector<RtkEpochResult> out;
+  const size_t n = rover.epochs.size();
+  size_t hint = 0;
+  std::vector<std::pair<size_t, int>> pairs;
+  for (size_t i = 0; i < n; ++i) {
+    const int b = PairBase(base, rover.epochs[i].t, opt.max_age_s, &hint);
+    if (b >= 0 && rover.epochs[i].flag <= 1) pairs.push_back({i, b});
+  }
+  if (backward) std::reverse(pairs.begin(), pairs.end());
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    out.push_back(f.Update(rover.epochs[pairs[k].first], base.epochs[pairs[k].second], nav, r_base_e));
+    if (progress && (k % 64 == 0)) progress(p0 + (p1 - p0) * static_cast<double>(k) / static_cast<double>(pairs.size()));
+  }
+  if (backward) std::reverse(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+std::vector<RtkEpochResult> CombineForwardBackward(const std::vector<RtkEpochResult>& fwd,
+                                                   const std::vector<RtkEpochResult>& bwd) {
+  std::vector<RtkEpochResult> out;
+  size_t j = 0;
+  for (const auto& a : fwd) {
+    while (j < bwd.size() && bwd[j].t < a.t) ++j;
+    if (j >= bwd.size() || bwd[j].t != a.t) {
+      out.push_back(a);
+      continue;
+    }
+    const auto& b = bwd[j];
+    RtkEpochResult c = a;
+    if (a.quality == 0) c = b;
+    else if (b.quality == 0) c = a;
+    else if (a.quality == 1 && b.quality != 1) c = a;
+    else if (b.quality == 1 && a.quality != 1) c = b;
+    else if (a.quality == b.quality) {
+      // Covariance-weighted mean of two estimates with independent errors (approximation).
+      const Eigen::Matrix3d Wa = a.cov_r_e.inverse(), Wb = b.cov_r_e.inverse();
+      c.cov_r_e = (Wa + Wb).inverse();
+      c.r_e = c.cov_r_e * (Wa * a.r_e + Wb * b.r_e);
+      c.v_e = 0.5 * (a.v_e + b.v_e);
+      c.ratio = std::max(a.ratio, b.ratio);
+      // Two fixed solutions that disagree by more than 4 sigma are not trusted as fixed.
+      if (a.quality == 1 && (a.r_e - b.r_e).norm() > 4.0 * std::sqrt((a.cov_r_e + b.cov_r_e).trace()) + 0.02) c.quality = 2;
+    } else {
+      c = a.quality < b.quality ? a : b;
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
+std::vector<RtkEpochResult> ProcessRtk(const ObsData& rover, const ObsData& base, const NavData& nav,
+                                       const Eigen::Vector3d& r_base_e, const RtkOptions& opt,
+                                       const std::function<void(double)>& progress) {
+  std::vector<RtkEpochResult> r;
+  if (opt.direction == RtkDirection::kForward) {
+    r = RunPass(rover, base, nav, r_base_e, opt, false, progress, 0.0, 1.0);
+  } else if (opt.direction == RtkDirection::kBackward) {
+    r = RunPass(rover, base, nav, r_base_e, opt, true, progress, 0.0, 1.0);
+  } else {
+    const auto f = RunPass(rover, base, nav, r_base_e, opt, false, progress, 0.0, 0.5);
+    const auto b = RunPass(rover, base, nav, r_base_e, opt, true, progress, 0.5, 1.0);
+    r = CombineForwardBackward(f, b);
+  }
+  if (progress) progress(1.0);
+  return r;
+}
+
+GnssSolution ToGnssSolution(const std::vector<RtkEpochResult>& r) {
+  GnssSolution s;
+  for (const auto& e : r) {
+    if (e.quality == 0) continue;
+    GnssFix f;
+    f.t = e.t;
+    const geodesy::Geodetic g = geodesy::GeodeticFromEcef(e.r_e);
+    f.lat_rad = g.lat;
+    f.lon_rad = g.lon;
+    f.h_m = g.h;
+    const Eigen::Matrix3d C = geodesy::C_e_l(g.lat, g.lon);  // columns E, N, U in e
+    const Eigen::Matrix3d P_l = C.transpose() * e.cov_r_e * C;
+    f.sd_enu_m = P_l.diagonal().cwiseMax(0.0).cwiseSqrt();
+    f.v_enu_mps = C.transpose() * e.v_e;
+    f.quality = e.quality;
+    f.num_sats = e.num_sats;
+    f.ratio = e.ratio;
+    s.fixes.push_back(f);
+  }
+  return s;
+}
+
+}  // namespace dgpos::gnss
