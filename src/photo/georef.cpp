@@ -3,6 +3,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <cmath>
+#include <map>
+#include <set>
 
 #include "dgpos/core/rotation.hpp"
 #include "dgpos/geodesy/wgs84.hpp"
@@ -214,6 +216,42 @@ Result<GroundPoint> IntersectMultiRay(const std::vector<RayObservation>& obs, co
   gp.rms_residual_m = std::sqrt(ss / (2.0 * obs.size()));
   for (const auto& ob : obs) gp.images.push_back(ob.eo->photo_id);
   return gp;
+}
+
+IntersectionSummary IntersectImagePoints(const std::vector<ExteriorOrientation>& eos, const Camera& cam,
+                                         const std::vector<ImagePoint>& measurements, const IntersectOptions& opts) {
+  IntersectionSummary out;
+  std::map<std::string, const ExteriorOrientation*> by_photo;
+  for (const auto& e : eos) by_photo[e.photo_id] = &e;
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<RayObservation>> rays;
+  std::set<std::string> unknown;
+  for (const auto& m : measurements) {
+    auto it = by_photo.find(m.photo_id);
+    if (it == by_photo.end()) {
+      if (unknown.insert(m.photo_id).second) out.unknown_photos.push_back(m.photo_id);
+      continue;
+    }
+    auto& v = rays[m.point_id];
+    if (v.empty()) order.push_back(m.point_id);
+    v.push_back({it->second, m.xy_m});
+  }
+  for (const auto& id : order) {
+    const auto& v = rays[id];
+    if (v.size() < 2) {
+      out.single_image_points.push_back(id);
+      continue;
+    }
+    auto r = IntersectMultiRay(v, cam, opts);
+    if (!r.ok()) {
+      out.failed_points.push_back(id);
+      continue;
+    }
+    GroundPoint p = std::move(r).value();
+    p.point_id = id;
+    out.points.push_back(std::move(p));
+  }
+  return out;
 }
 
 CheckPointStats StatisticsOfDifferences(const std::vector<Eigen::Vector3d>& d) {

@@ -15,6 +15,7 @@
 #include "dgpos/core/error.hpp"
 #include "dgpos/photo/camera.hpp"
 #include "dgpos/photo/exterior_orientation.hpp"
+#include "dgpos/photo/points.hpp"
 
 namespace dgpos::photo {
 
@@ -76,6 +77,19 @@ struct IntersectOptions {
 /// a-priori image sigma, plus the EO part. Accuracy: exact data intersect to < 1e-6 m.
 Result<GroundPoint> IntersectMultiRay(const std::vector<RayObservation>& obs, const Camera& cam,
                                       const IntersectOptions& opts = {});
+
+/// Outcome of intersecting a set of image measurements.
+struct IntersectionSummary {
+  std::vector<GroundPoint> points;             ///< in order of first appearance of point_id
+  std::vector<std::string> single_image_points;  ///< seen in < 2 known images (not intersected)
+  std::vector<std::string> failed_points;      ///< intersection failed (parallel rays, behind camera)
+  std::vector<std::string> unknown_photos;     ///< photo_ids without EO (their measurements ignored)
+};
+/// Group measurements by point_id and intersect every point seen in >= 2 images of `eos`
+/// (IntersectMultiRay). Pipeline entry point for "bundle adjustment without ground control".
+IntersectionSummary IntersectImagePoints(const std::vector<ExteriorOrientation>& eos, const Camera& cam,
+                                         const std::vector<ImagePoint>& measurements,
+                                         const IntersectOptions& opts = {});
 
 /// Project an ECEF point into an image (collinearity, distortion included) [m]. False when
 /// behind the camera.

@@ -1,0 +1,582 @@
+#include "dgpos/io/photo_io.hpp"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "dgpos/core/units.hpp"
+#include "dgpos/geodesy/wgs84.hpp"
+#include "dgpos/io/atomic_file.hpp"
+#include "dgpos/io/text.hpp"
+
+namespace dgpos::io {
+
+using photo::Camera;
+using photo::ExteriorOrientation;
+
+namespace {
+
+// A CSV with a header line naming the columns; '#' lines are comments, blank lines skipped.
+class HeaderCsv {
+ public:
+  HeaderCsv(std::string path, std::string text) : path_(std::move(path)), text_(std::move(text)), cur_(text_) {}
+
+  /// Reads up to and including the header. `required` must all be present.
+  Result<bool> Header(const std::vector<std::string>& required) {
+    std::string_view line;
+    while (cur_.Next(&line)) {
+      const std::string_view t = Trim(line);
+      if (t.empty()) continue;
+      if (t.front() == '#') {
+        comments_.emplace_back(Trim(t.substr(1)));
+        continue;
+      }
+      SplitExact(t, ',', &f_);
+      for (size_t i = 0; i < f_.size(); ++i) col_[std::string(Trim(f_[i]))] = static_cast<int>(i);
+      ncols_ = f_.size();
+      for (const auto& r : required)
+        if (!col_.count(r)) return Error{path_, cur_.line_number(), r, "header lacks the mandatory column"};
+      return true;
+    }
+    return Error{path_, 0, "", "no header line (file empty?)"};
+  }
+  bool Has(const std::string& c) const { return col_.count(c) > 0; }
+  /// Next data row; false at the end. Error for a wrong column count.
+  Result<bool> Next() {
+    std::string_view line;
+    while (cur_.Next(&line)) {
+      const std::string_view t = Trim(line);
+      if (t.empty() || t.front() == '#') continue;
+      SplitExact(t, ',', &f_);
+      if (f_.size() != ncols_)
+        return Error{path_, cur_.line_number(), "",
+                     "expected " + std::to_string(ncols_) + " columns as in the header, found " + std::to_string(f_.size())};
+      return true;
+    }
+    return false;
+  }
+  std::string Text(const std::string& c) const { return std::string(Trim(f_[col_.at(c)])); }
+  double Number(const std::string& c) const {
+    double v;
+    const std::string_view s = Trim(f_[col_.at(c)]);
+    if (!ParseDouble(s, &v)) throw DataError(path_, cur_.line_number(), c, "not a finite number: '" + std::string(s) + "'");
+    return v;
+  }
+  GpsTime Time(const std::string& week_col, const std::string& sow_col) const {
+    const double w = Number(week_col), s = Number(sow_col);
+    if (w != std::floor(w) || w < 0 || w > 1e5) throw DataError(path_, line(), week_col, "not a GPS week number");
+    if (s < 0 || s >= kSecPerWeek) throw DataError(path_, line(), sow_col, "seconds of week outside [0, 604800)");
+    return GpsTime::FromWeekSow(static_cast<int>(w), s);
+  }
+  std::string NonEmpty(const std::string& c) const {
+    std::string s = Text(c);
+    if (s.empty()) throw DataError(path_, line(), c, "empty");
+    return s;
+  }
+  int line() const { return cur_.line_number(); }
+  const std::string& path() const { return path_; }
+  const std::vector<std::string>& comments() const { return comments_; }
+
+ private:
+  std::string path_, text_;
+  LineCursor cur_;
+  std::vector<std::string_view> f_;
+  std::map<std::string, int> col_;
+  size_t ncols_ = 0;
+  std::vector<std::string> comments_;
+};
+
+// Runs `body` converting thrown DataErrors into a Result.
+template <class T, class F>
+Result<T> Guard(F&& body) {
+  try {
+    return body();
+  } catch (const DataError& e) {
+    return e.error();
+  }
+}
+
+Result<HeaderCsv> Open(const std::string& path) {
+  auto text = ReadWholeFile(path);
+  if (!text.ok()) return text.error();
+  return HeaderCsv(path, std::move(text).value());
+}
+
+void Fixed(std::string* out, double v, int decimals) {
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+  out->append(buf, r.ptr);
+}
+void Sep(std::string* out, char c = ',') { out->push_back(c); }
+
+void AppendWeekSow(std::string* out, GpsTime t) {
+  const int w = t.Week();
+  *out += std::to_string(w);
+  Sep(out);
+  const int64_t rem = t.ns - static_cast<int64_t>(w) * kSecPerWeek * kNsPerSec;
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%lld.%09lld", static_cast<long long>(rem / kNsPerSec),
+                static_cast<long long>(rem % kNsPerSec));
+  *out += buf;
+}
+
+Result<bool> WriteText(const std::string& path, const std::string& s) { return WriteFileAtomic(path, s); }
+
+}  // namespace
+
+// ---------------------------------------------------------------- camera.yaml
+
+photo::Camera CameraFromConfig(const Config& cfg) {
+  const std::string p = cfg.Has("camera") ? "camera." : "";
+  Camera c;
+  c.focal_length_m = cfg.GetDouble(p + "focal_length_mm", c.focal_length_m * 1e3) * 1e-3;
+  auto pair = [&](const std::string& key, Eigen::Vector2d def, double scale) -> Eigen::Vector2d {
+    const auto v = cfg.GetDoubles(p + key, {def.x() / scale, def.y() / scale});
+    if (v.size() != 2) cfg.Fail(p + key, "expected two values [x, y]");
+    return {v[0] * scale, v[1] * scale};
+  };
+  auto triple = [&](const std::string& key, Eigen::Vector3d def, double scale) -> Eigen::Vector3d {
+    const auto v = cfg.GetDoubles(p + key, {def.x() / scale, def.y() / scale, def.z() / scale});
+    if (v.size() != 3) cfg.Fail(p + key, "expected three values [x, y, z]");
+    return {v[0] * scale, v[1] * scale, v[2] * scale};
+  };
+  c.principal_point_m = pair("principal_point_mm", c.principal_point_m, 1e-3);
+  c.format_m = pair("format_mm", c.format_m, 1e-3);
+  c.pixel_size_m = cfg.GetDouble(p + "pixel_size_um", c.pixel_size_m * 1e6) * 1e-6;
+  c.l_bc_b = triple("lever_arm_m", c.l_bc_b, 1.0);
+  const Eigen::Vector3d b = triple("boresight_deg", Eigen::Vector3d::Zero(), kDeg);
+  c.boresight = {b.x(), b.y(), b.z()};
+  c.delay_s = cfg.GetDouble(p + "delay_s", 0.0);
+  // Distortion in mm-based units as photogrammetric calibration reports give them.
+  c.distortion.k1 = cfg.GetDouble(p + "distortion.k1_per_mm2", 0.0) * 1e6;
+  c.distortion.k2 = cfg.GetDouble(p + "distortion.k2_per_mm4", 0.0) * 1e12;
+  c.distortion.k3 = cfg.GetDouble(p + "distortion.k3_per_mm6", 0.0) * 1e18;
+  c.distortion.p1 = cfg.GetDouble(p + "distortion.p1_per_mm", 0.0) * 1e3;
+  c.distortion.p2 = cfg.GetDouble(p + "distortion.p2_per_mm", 0.0) * 1e3;
+  if (!cfg.Has(p + "focal_length_mm")) cfg.Fail(p + "focal_length_mm", "required key is missing");
+  std::string why;
+  if (!c.Validate(&why)) cfg.Fail(p + (why.substr(0, why.find(' '))), why);
+  return c;
+}
+
+Result<photo::Camera> ReadCamera(const std::string& path, const std::vector<std::string>& overrides) {
+  auto cfg = Config::Load(path);
+  if (!cfg.ok()) return cfg.error();
+  auto s = cfg.value().SetAll(overrides);
+  if (!s.ok()) return s.error();
+  return Guard<photo::Camera>([&] { return CameraFromConfig(cfg.value()); });
+}
+
+std::string CameraYaml(const photo::Camera& c, const std::vector<std::string>& comments) {
+  char b[2048];
+  std::string s = "# dgpos camera (docs/photo.md §1, §6.1): image frame x along flight, z opposite the view;\n"
+                  "# lever arm and boresight in the IMU body axes (x right, y forward, z up).\n";
+  for (const auto& k : comments) s += "# " + k + "\n";
+  std::snprintf(b, sizeof b,
+                "focal_length_mm: %.6f\nprincipal_point_mm: [%.6f, %.6f]\nformat_mm: [%.3f, %.3f]\npixel_size_um: %.4f\n"
+                "distortion:\n  k1_per_mm2: %.9g\n  k2_per_mm4: %.9g\n  k3_per_mm6: %.9g\n  p1_per_mm: %.9g\n  p2_per_mm: %.9g\n"
+                "lever_arm_m: [%.4f, %.4f, %.4f]   # IMU centre -> perspective centre, body x right, y forward, z up\n"
+                "boresight_deg: [%.9f, %.9f, %.9f]   # omega, phi, kappa about body x, y, z\n"
+                "delay_s: %.6f   # exposure = event + delay_s\n",
+                c.focal_length_m * 1e3, c.principal_point_m.x() * 1e3, c.principal_point_m.y() * 1e3, c.format_m.x() * 1e3,
+                c.format_m.y() * 1e3, c.pixel_size_m * 1e6, c.distortion.k1 * 1e-6, c.distortion.k2 * 1e-12,
+                c.distortion.k3 * 1e-18, c.distortion.p1 * 1e-3, c.distortion.p2 * 1e-3, c.l_bc_b.x(), c.l_bc_b.y(),
+                c.l_bc_b.z(), c.boresight.omega / kDeg, c.boresight.phi / kDeg, c.boresight.kappa / kDeg, c.delay_s);
+  return s + b;
+}
+
+Result<bool> WriteCamera(const std::string& path, const photo::Camera& cam, const std::vector<std::string>& comments) {
+  return WriteText(path, CameraYaml(cam, comments));
+}
+
+// ---------------------------------------------------------------- events
+
+Result<std::vector<photo::CameraEvent>> ReadEvents(const std::string& path) {
+  auto f = Open(path);
+  if (!f.ok()) return f.error();
+  HeaderCsv& c = f.value();
+  return Guard<std::vector<photo::CameraEvent>>([&]() -> Result<std::vector<photo::CameraEvent>> {
+    auto h = c.Header({"photo_id", "gps_week", "gps_sow"});
+    if (!h.ok()) return h.error();
+    std::vector<photo::CameraEvent> ev;
+    std::set<std::string> ids;
+    while (true) {
+      auto n = c.Next();
+      if (!n.ok()) return n.error();
+      if (!n.value()) break;
+      photo::CameraEvent e{c.NonEmpty("photo_id"), c.Time("gps_week", "gps_sow")};
+      if (!ids.insert(e.photo_id).second) return Error{path, c.line(), "photo_id", "duplicate photo_id '" + e.photo_id + "'"};
+      if (!ev.empty() && e.t <= ev.back().t)
+        return Error{path, c.line(), "gps_sow", e.t == ev.back().t ? "duplicate event time" : "event time goes backwards"};
+      ev.push_back(std::move(e));
+    }
+    if (ev.empty()) return Error{path, 0, "", "no events"};
+    return ev;
+  });
+}
+
+Result<bool> WriteEvents(const std::string& path, const std::vector<photo::CameraEvent>& events) {
+  std::string s = "# dgpos camera events: recorded shutter-pulse tags (exposure = event + camera delay_s)\n"
+                  "photo_id,gps_week,gps_sow\n";
+  for (const auto& e : events) {
+    s += e.photo_id;
+    Sep(&s);
+    AppendWeekSow(&s, e.t);
+    s += '\n';
+  }
+  return WriteText(path, s);
+}
+
+// ---------------------------------------------------------------- EO
+
+namespace {
+bool AllSd(const std::vector<ExteriorOrientation>& eo) {
+  bool all = !eo.empty();
+  for (const auto& e : eo) all = all && e.sd.has_value();
+  return all;
+}
+}  // namespace
+
+Result<bool> WriteEoCsv(const std::string& path, const std::vector<ExteriorOrientation>& eo, const std::string& crs) {
+  const bool sd = AllSd(eo);
+  std::string s =
+      "# dgpos exterior orientation: perspective centre in the mapping frame (height ellipsoidal), omega-phi-kappa of "
+      "C_m_c = R1(omega) R2(phi) R3(kappa), camera x along flight, z opposite the view; time = mid-exposure\n";
+  s += "# crs: " + crs + "\n";
+  s += kEoColumns;
+  if (sd) s += std::string(",") + kEoSdColumns;
+  s += '\n';
+  for (const auto& e : eo) {
+    s += e.photo_id;
+    Sep(&s);
+    AppendWeekSow(&s, e.t_exposure);
+    for (double v : {e.easting_m, e.northing_m, e.h_m}) Sep(&s), Fixed(&s, v, 4);
+    for (double v : {e.opk_m.omega, e.opk_m.phi, e.opk_m.kappa}) Sep(&s), Fixed(&s, v / kDeg, 9);
+    Sep(&s), Fixed(&s, e.lat_rad / kDeg, 11);
+    Sep(&s), Fixed(&s, e.lon_rad / kDeg, 11);
+    Sep(&s), Fixed(&s, e.h_m, 4);
+    if (sd) {
+      for (int k = 0; k < 3; ++k) Sep(&s), Fixed(&s, (*e.sd)(k), 4);
+      for (int k = 3; k < 6; ++k) Sep(&s), Fixed(&s, (*e.sd)(k) / kDeg, 7);
+    }
+    s += '\n';
+  }
+  return WriteText(path, s);
+}
+
+Result<EoFile> ReadEoCsv(const std::string& path) {
+  auto f = Open(path);
+  if (!f.ok()) return f.error();
+  HeaderCsv& c = f.value();
+  return Guard<EoFile>([&]() -> Result<EoFile> {
+    auto h = c.Header({"photo_id", "gps_week", "gps_sow", "easting_m", "northing_m", "height_m", "omega_deg", "phi_deg",
+                       "kappa_deg"});
+    if (!h.ok()) return h.error();
+    EoFile out;
+    for (const auto& k : c.comments())
+      if (k.rfind("crs:", 0) == 0) out.crs = std::string(Trim(std::string_view(k).substr(4)));
+    bool sd = true;
+    for (const char* k : {"sd_e_m", "sd_n_m", "sd_h_m", "sd_omega_deg", "sd_phi_deg", "sd_kappa_deg"}) sd = sd && c.Has(k);
+    std::set<std::string> ids;
+    while (true) {
+      auto n = c.Next();
+      if (!n.ok()) return n.error();
+      if (!n.value()) break;
+      ExteriorOrientation e;
+      e.photo_id = c.NonEmpty("photo_id");
+      if (!ids.insert(e.photo_id).second) return Error{path, c.line(), "photo_id", "duplicate photo_id '" + e.photo_id + "'"};
+      e.t_exposure = c.Time("gps_week", "gps_sow");
+      e.t_event = e.t_exposure;
+      e.easting_m = c.Number("easting_m");
+      e.northing_m = c.Number("northing_m");
+      e.h_m = c.Number("height_m");
+      e.opk_m = {c.Number("omega_deg") * kDeg, c.Number("phi_deg") * kDeg, c.Number("kappa_deg") * kDeg};
+      if (std::abs(e.opk_m.phi) > kPi / 2) return Error{path, c.line(), "phi_deg", "phi outside [-90, 90] deg"};
+      if (sd) {
+        Eigen::Matrix<double, 6, 1> v;
+        int k = 0;
+        for (const char* col : {"sd_e_m", "sd_n_m", "sd_h_m"}) v(k++) = c.Number(col);
+        for (const char* col : {"sd_omega_deg", "sd_phi_deg", "sd_kappa_deg"}) v(k++) = c.Number(col) * kDeg;
+        if ((v.array() < 0).any()) return Error{path, c.line(), "sd_*", "negative standard deviation"};
+        e.sd = v;
+      }
+      out.eo.push_back(std::move(e));
+    }
+    if (out.eo.empty()) return Error{path, 0, "", "no exterior orientations"};
+    return out;
+  });
+}
+
+Result<std::vector<ExteriorOrientation>> ReadEoCsvComplete(const std::string& path, const std::string& crs,
+                                                           std::string* crs_used) {
+  auto f = ReadEoCsv(path);
+  if (!f.ok()) return f.error();
+  const std::string def = crs.empty() ? f.value().crs : crs;
+  if (def.empty()) return Error{path, 0, "crs", "the EO file has no '# crs:' line; give --crs"};
+  auto frame = photo::MappingFrame::FromDefinition(def);
+  if (!frame.ok()) return frame.error();
+  std::vector<ExteriorOrientation> eo = std::move(f).value().eo;
+  for (auto& e : eo) photo::CompleteEoFromMap(&e, frame.value());
+  if (crs_used) *crs_used = def;
+  return eo;
+}
+
+Result<bool> WritePix4dEo(const std::string& path, const std::vector<ExteriorOrientation>& eo, const std::string& crs) {
+  const bool sd = AllSd(eo);
+  std::string s = std::string("#imagename,X,Y,Z,omega,phi,kappa") + (sd ? ",accuracy_horz,accuracy_vert" : "") +
+                  "  (crs: " + crs + ")\n";
+  for (const auto& e : eo) {
+    s += e.photo_id;
+    for (double v : {e.easting_m, e.northing_m, e.h_m}) Sep(&s), Fixed(&s, v, 4);
+    for (double v : {e.opk_m.omega, e.opk_m.phi, e.opk_m.kappa}) Sep(&s), Fixed(&s, v / kDeg, 9);
+    if (sd) Sep(&s), Fixed(&s, std::hypot((*e.sd)(0), (*e.sd)(1)), 4), Sep(&s), Fixed(&s, (*e.sd)(2), 4);
+    s += '\n';
+  }
+  return WriteText(path, s);
+}
+
+Result<bool> WriteMetashapeEo(const std::string& path, const std::vector<ExteriorOrientation>& eo,
+                              const std::string& crs) {
+  const bool sd = AllSd(eo);
+  std::string s = "# Metashape reference (omega-phi-kappa, degrees); crs: " + crs + "\n# label,x,y,z,omega,phi,kappa" +
+                  (sd ? ",sx,sy,sz,somega,sphi,skappa" : "") + "\n";
+  for (const auto& e : eo) {
+    s += e.photo_id;
+    for (double v : {e.easting_m, e.northing_m, e.h_m}) Sep(&s), Fixed(&s, v, 4);
+    for (double v : {e.opk_m.omega, e.opk_m.phi, e.opk_m.kappa}) Sep(&s), Fixed(&s, v / kDeg, 9);
+    if (sd) {
+      for (int k = 0; k < 3; ++k) Sep(&s), Fixed(&s, (*e.sd)(k), 4);
+      for (int k = 3; k < 6; ++k) Sep(&s), Fixed(&s, (*e.sd)(k) / kDeg, 7);
+    }
+    s += '\n';
+  }
+  return WriteText(path, s);
+}
+
+Result<bool> WriteMicMacEo(const std::string& path, const std::vector<ExteriorOrientation>& eo) {
+  std::string s = "#F=N X Y Z W P K\n";
+  for (const auto& e : eo) {
+    s += e.photo_id;
+    for (double v : {e.easting_m, e.northing_m, e.h_m}) Sep(&s, ' '), Fixed(&s, v, 4);
+    for (double v : {e.opk_m.omega, e.opk_m.phi, e.opk_m.kappa}) Sep(&s, ' '), Fixed(&s, v / kDeg, 9);
+    s += '\n';
+  }
+  return WriteText(path, s);
+}
+
+// ---------------------------------------------------------------- points
+
+Result<std::vector<photo::ImagePoint>> ReadImagePoints(const std::string& path) {
+  auto f = Open(path);
+  if (!f.ok()) return f.error();
+  HeaderCsv& c = f.value();
+  return Guard<std::vector<photo::ImagePoint>>([&]() -> Result<std::vector<photo::ImagePoint>> {
+    auto h = c.Header({"photo_id", "point_id", "x_mm", "y_mm"});
+    if (!h.ok()) return h.error();
+    std::vector<photo::ImagePoint> out;
+    std::set<std::pair<std::string, std::string>> seen;
+    while (true) {
+      auto n = c.Next();
+      if (!n.ok()) return n.error();
+      if (!n.value()) break;
+      photo::ImagePoint p{c.NonEmpty("photo_id"), c.NonEmpty("point_id"),
+                          Eigen::Vector2d(c.Number("x_mm") * 1e-3, c.Number("y_mm") * 1e-3)};
+      if (p.xy_m.cwiseAbs().maxCoeff() > 1.0) return Error{path, c.line(), "x_mm", "image coordinate beyond 1000 mm"};
+      if (!seen.insert({p.photo_id, p.point_id}).second)
+        return Error{path, c.line(), "point_id", "point '" + p.point_id + "' measured twice in '" + p.photo_id + "'"};
+      out.push_back(std::move(p));
+    }
+    if (out.empty()) return Error{path, 0, "", "no image points"};
+    return out;
+  });
+}
+
+Result<bool> WriteImagePoints(const std::string& path, const std::vector<photo::ImagePoint>& pts) {
+  std::string s = "# dgpos image points: image frame (x along flight), fiducial-centred, as measured [mm]\n"
+                  "photo_id,point_id,x_mm,y_mm\n";
+  for (const auto& p : pts) {
+    s += p.photo_id + "," + p.point_id;
+    Sep(&s), Fixed(&s, p.xy_m.x() * 1e3, 6);
+    Sep(&s), Fixed(&s, p.xy_m.y() * 1e3, 6);
+    s += '\n';
+  }
+  return WriteText(path, s);
+}
+
+Result<std::vector<photo::ControlPoint>> ReadControlPoints(const std::string& path, const photo::MappingFrame* frame) {
+  auto f = Open(path);
+  if (!f.ok()) return f.error();
+  HeaderCsv& c = f.value();
+  return Guard<std::vector<photo::ControlPoint>>([&]() -> Result<std::vector<photo::ControlPoint>> {
+    auto h = c.Header({"point_id"});
+    if (!h.ok()) return h.error();
+    const bool geo = c.Has("lat_deg") && c.Has("lon_deg") && c.Has("h_m");
+    const bool grid = c.Has("easting_m") && c.Has("northing_m") && c.Has("height_m");
+    if (!geo && !grid) return Error{path, 1, "lat_deg", "need lat_deg,lon_deg,h_m or easting_m,northing_m,height_m"};
+    if (!geo && !frame) return Error{path, 1, "easting_m", "grid coordinates need a mapping frame (--crs)"};
+    std::vector<photo::ControlPoint> out;
+    std::set<std::string> ids;
+    while (true) {
+      auto n = c.Next();
+      if (!n.ok()) return n.error();
+      if (!n.value()) break;
+      photo::ControlPoint p;
+      p.point_id = c.NonEmpty("point_id");
+      if (!ids.insert(p.point_id).second) return Error{path, c.line(), "point_id", "duplicate point '" + p.point_id + "'"};
+      if (geo) {
+        p.lat_rad = c.Number("lat_deg") * kDeg, p.lon_rad = c.Number("lon_deg") * kDeg, p.h_m = c.Number("h_m");
+        if (std::abs(p.lat_rad) > kPi / 2) return Error{path, c.line(), "lat_deg", "latitude outside [-90, 90]"};
+      } else {
+        std::tie(p.lat_rad, p.lon_rad) = frame->Inverse(c.Number("easting_m"), c.Number("northing_m"));
+        p.h_m = c.Number("height_m");
+      }
+      if (c.Has("type")) {
+        const std::string t = c.Text("type");
+        if (t != "check" && t != "control") return Error{path, c.line(), "type", "expected 'check' or 'control', got '" + t + "'"};
+        p.is_check = t == "check";
+      }
+      out.push_back(std::move(p));
+    }
+    return out;
+  });
+}
+
+Result<bool> WriteControlPoints(const std::string& path, const std::vector<photo::ControlPoint>& pts,
+                                const photo::MappingFrame& frame) {
+  std::string s = "# dgpos ground points: WGS-84, ellipsoidal heights; crs: " + frame.definition() +
+                  "\npoint_id,type,easting_m,northing_m,height_m,lat_deg,lon_deg,h_m\n";
+  for (const auto& p : pts) {
+    const auto g = frame.Forward(p.lat_rad, p.lon_rad);
+    s += p.point_id + (p.is_check ? ",check" : ",control");
+    for (double v : {g.easting, g.northing, p.h_m}) Sep(&s), Fixed(&s, v, 4);
+    Sep(&s), Fixed(&s, p.lat_rad / kDeg, 11), Sep(&s), Fixed(&s, p.lon_rad / kDeg, 11), Sep(&s), Fixed(&s, p.h_m, 4);
+    s += '\n';
+  }
+  return WriteText(path, s);
+}
+
+// ---------------------------------------------------------------- DEM
+
+Result<photo::DemGrid> ReadXyzDem(const std::string& path) {
+  auto text = ReadWholeFile(path);
+  if (!text.ok()) return text.error();
+  LineCursor cur(text.value());
+  std::string_view line;
+  std::vector<std::string_view> f;
+  std::vector<std::array<double, 3>> nodes;
+  while (cur.Next(&line)) {
+    const std::string_view t = Trim(line);
+    if (t.empty() || t.front() == '#') continue;
+    SplitFields(t, &f);
+    if (f.size() != 3) return Error{path, cur.line_number(), "", "expected 3 fields 'E N H', found " + std::to_string(f.size())};
+    std::array<double, 3> v;
+    static const char* kName[] = {"E", "N", "H"};
+    for (int k = 0; k < 3; ++k)
+      if (!ParseDouble(f[k], &v[k])) return Error{path, cur.line_number(), kName[k], "not a finite number: '" + std::string(f[k]) + "'"};
+    nodes.push_back(v);
+  }
+  if (nodes.size() < 4) return Error{path, 0, "", "a DEM grid needs at least 2 x 2 nodes"};
+  std::vector<double> es, ns;
+  for (const auto& v : nodes) es.push_back(v[0]), ns.push_back(v[1]);
+  auto uniq = [](std::vector<double>* x) {
+    std::sort(x->begin(), x->end());
+    x->erase(std::unique(x->begin(), x->end(), [](double a, double b) { return std::abs(a - b) < 1e-6; }), x->end());
+  };
+  uniq(&es), uniq(&ns);
+  photo::DemGrid g;
+  g.ne = static_cast<int>(es.size()), g.nn = static_cast<int>(ns.size());
+  if (g.ne < 2 || g.nn < 2) return Error{path, 0, "", "the nodes do not form a 2-D grid"};
+  g.e0 = es.front(), g.n0 = ns.front();
+  g.de = (es.back() - es.front()) / (g.ne - 1), g.dn = (ns.back() - ns.front()) / (g.nn - 1);
+  for (int i = 0; i < g.ne; ++i)
+    if (std::abs(es[i] - (g.e0 + i * g.de)) > 1e-3)
+      return Error{path, 0, "E", "irregular grid spacing in E near " + std::to_string(es[i])};
+  for (int j = 0; j < g.nn; ++j)
+    if (std::abs(ns[j] - (g.n0 + j * g.dn)) > 1e-3)
+      return Error{path, 0, "N", "irregular grid spacing in N near " + std::to_string(ns[j])};
+  if (nodes.size() != static_cast<size_t>(g.ne) * g.nn)
+    return Error{path, 0, "", "grid of " + std::to_string(g.ne) + " x " + std::to_string(g.nn) + " nodes but " +
+                                  std::to_string(nodes.size()) + " lines (missing or duplicate nodes)"};
+  g.h.assign(nodes.size(), std::numeric_limits<double>::quiet_NaN());
+  for (const auto& v : nodes) {
+    const int i = static_cast<int>(std::lround((v[0] - g.e0) / g.de)), j = static_cast<int>(std::lround((v[1] - g.n0) / g.dn));
+    double& slot = g.h[j * g.ne + i];
+    if (!std::isnan(slot)) return Error{path, 0, "", "duplicate node at E " + std::to_string(v[0]) + " N " + std::to_string(v[1])};
+    slot = v[2];
+  }
+  return g;
+}
+
+// ---------------------------------------------------------------- outputs
+
+Result<bool> WriteGroundPointsCsv(const std::string& path, const std::vector<photo::GroundPoint>& pts,
+                                  const std::string& crs) {
+  std::string s = "# dgpos georeferenced points (heights ellipsoidal); crs: " + crs +
+                  "\npoint_id,easting_m,northing_m,height_m,lat_deg,lon_deg,sd_e_m,sd_n_m,sd_h_m,n_images,images,"
+                  "rms_residual_um\n";
+  for (const auto& p : pts) {
+    s += p.point_id;
+    for (double v : {p.easting_m, p.northing_m, p.h_m}) Sep(&s), Fixed(&s, v, 4);
+    Sep(&s), Fixed(&s, p.lat_rad / kDeg, 11), Sep(&s), Fixed(&s, p.lon_rad / kDeg, 11);
+    for (int k = 0; k < 3; ++k) {
+      Sep(&s);
+      if (std::isfinite(p.sd_enu_m(k))) Fixed(&s, p.sd_enu_m(k), 4);
+    }
+    s += "," + std::to_string(p.images.size()) + ",";
+    for (size_t i = 0; i < p.images.size(); ++i) s += (i ? ";" : "") + p.images[i];
+    Sep(&s), Fixed(&s, p.rms_residual_m * 1e6, 3);
+    s += '\n';
+  }
+  return WriteText(path, s);
+}
+
+Result<bool> WriteCalibJson(const std::string& path, const CalibrationReport& r) {
+  using nlohmann::json;
+  const auto& b = r.delay.boresight;
+  auto deg3 = [](const Eigen::Vector3d& v) { return json::array({v.x() / kDeg, v.y() / kDeg, v.z() / kDeg}); };
+  json j;
+  j["delay_s"] = r.delay.delay_s;
+  j["delay_sigma_s"] = r.delay.sigma_s;
+  j["boresight_deg"] = json::array({b.boresight.omega / kDeg, b.boresight.phi / kDeg, b.boresight.kappa / kDeg});
+  j["boresight_std_deg"] = deg3(b.std_rad);
+  j["boresight_sigma_mean_deg"] = deg3(b.sigma_mean_rad);
+  j["boresight_axes"] = "omega, phi, kappa about IMU body x (right), y (forward), z (up); C_b_c = R1 R2 R3 C_b_c0";
+  j["images_central"] = b.n_central;
+  j["images_used"] = b.n_used;
+  j["images_rejected"] = b.rejected_photos;
+  j["delay_scan"] = {{"delay_s", r.delay.scan_delay_s}, {"boresight_variance_sum_arcsec2", json::array()}};
+  for (double c : r.delay.scan_cost_rad2) j["delay_scan"]["boresight_variance_sum_arcsec2"].push_back(c / (kArcsec * kArcsec));
+  j["lever_arm_check"] = {{"camera_lever_arm_m", {r.camera_in.l_bc_b.x(), r.camera_in.l_bc_b.y(), r.camera_in.l_bc_b.z()}},
+                          {"mean_residual_body_m", {r.lever_arm.mean_b_m.x(), r.lever_arm.mean_b_m.y(), r.lever_arm.mean_b_m.z()}},
+                          {"std_residual_body_m", {r.lever_arm.std_b_m.x(), r.lever_arm.std_b_m.y(), r.lever_arm.std_b_m.z()}},
+                          {"mean_residual_enu_m", {r.lever_arm.mean_l_m.x(), r.lever_arm.mean_l_m.y(), r.lever_arm.mean_l_m.z()}},
+                          {"images", r.lever_arm.n}};
+  j["crs"] = r.crs;
+  return WriteText(path, j.dump(2) + "\n");
+}
+
+Result<bool> ApplyCalibJson(const std::string& path, photo::Camera* cam) {
+  auto text = ReadWholeFile(path);
+  if (!text.ok()) return text.error();
+  try {
+    const auto j = nlohmann::json::parse(text.value());
+    if (!j.contains("delay_s") || !j["delay_s"].is_number()) return Error{path, 0, "delay_s", "missing or not a number"};
+    const auto& b = j.at("boresight_deg");
+    if (!b.is_array() || b.size() != 3) return Error{path, 0, "boresight_deg", "expected [omega, phi, kappa]"};
+    for (const auto& v : b)
+      if (!v.is_number()) return Error{path, 0, "boresight_deg", "expected numbers"};
+    cam->delay_s = j["delay_s"].get<double>();
+    cam->boresight = {b[0].get<double>() * kDeg, b[1].get<double>() * kDeg, b[2].get<double>() * kDeg};
+    std::string why;
+    if (!cam->Validate(&why)) return Error{path, 0, "boresight_deg", why};
+    return true;
+  } catch (const nlohmann::json::exception& e) {
+    return Error{path, 0, "", std::string("not valid calib.json: ") + e.what()};
+  }
+}
+
+}  // namespace dgpos::io
