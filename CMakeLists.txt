@@ -20,6 +20,7 @@ option(DGPOS_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer"
 option(DGPOS_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra)
+add_compile_definitions(DGPOS_VERSION="${PROJECT_VERSION}")
 if(CMAKE_BUILD_TYPE STREQUAL "Debug")
   add_compile_definitions(EIGEN_INITIALIZE_MATRICES_BY_NAN)
 endif()

@@ -16,6 +16,7 @@ PKGS=(
   python3-numpy python3-scipy python3-pywt python3-pyproj  # test oracles only
   libjs-dygraphs         # charts inlined into report.html
   parallel               # dgpos batch
+  chromium               # headless rendering test of report.html (tests only)
 )
 if [ "${DGPOS_WITH_FUZZ:-0}" = 1 ]; then PKGS+=(clang libclang-rt-14-dev); fi
 missing=()

@@ -39,7 +39,7 @@ bool BlockSimOptions::Validate(std::string* why) const {
   if (!(image_margin_m >= 0)) return fail("image_margin_m must be >= 0");
   if (!(eo_sigma_pos_m.minCoeff() >= 0 && eo_sigma_att_rad.minCoeff() >= 0)) return fail("EO sigmas must be >= 0");
   for (const auto& s : strips)
-    if (!(s.end > s.begin)) return fail("each strip window needs end > begin");
+    if (!(s.end > s.start)) return fail("each strip window needs end > start");
   return detect.Validate(why);
 }
 
@@ -143,19 +143,19 @@ Result<Block> SimulateBlock(const Trajectory& truth, const Camera& cam, const Bl
   // Exposures.
   for (size_t s = 0; s < b.strips.size(); ++s) {
     const StripWindow& w = b.strips[s];
-    if (w.begin < truth.records.front().t || w.end > truth.records.back().t)
+    if (w.start < truth.records.front().t || w.end > truth.records.back().t)
       return Error{"", 0, "strips", "strip " + std::to_string(s + 1) + " outside the trajectory"};
     double v = 0, hh = 0;
     int n = 0;
     for (const auto& r : truth.records)
-      if (r.t >= w.begin && r.t <= w.end) v += r.v_eb_l.norm(), hh += r.h_m - b.ground_height_m, ++n;
+      if (r.t >= w.start && r.t <= w.end) v += r.v_eb_l.norm(), hh += r.h_m - b.ground_height_m, ++n;
     if (n == 0 || v <= 0 || hh <= 0) continue;
     v /= n, hh /= n;
     const double base = (1.0 - o.forward_overlap) * cam.format_m.x() * hh / cam.focal_length_m;
     const int64_t dt = SecondsToNs(base / v);
-    const int64_t span = w.end - w.begin;
+    const int64_t span = w.end - w.start;
     const int count = static_cast<int>(span / dt) + 1;
-    const GpsTime first = w.begin + (span - (count - 1) * dt) / 2;
+    const GpsTime first = w.start + (span - (count - 1) * dt) / 2;
     for (int k = 0; k < count; ++k) {
       const GpsTime t_exp = first + k * dt;
       auto pose = photo::InterpolatePose(truth, t_exp);

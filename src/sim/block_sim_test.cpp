@@ -37,7 +37,7 @@ TEST(BlockSim, DemoFlightHasEightStrips) {
   const auto strips = FindStrips(Flight(), 100.0);
   ASSERT_EQ(strips.size(), 8u);
   for (const auto& s : strips) {
-    const double d = SecondsBetween(s.end, s.begin);
+    const double d = SecondsBetween(s.end, s.start);
     EXPECT_NEAR(d, 4600.0 / 70.0, 2.5);  // the whole straight line minus the turn entry/exit
   }
   // Level at altitude: no strip found when the ground is too close.

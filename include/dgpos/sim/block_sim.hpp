@@ -16,6 +16,7 @@
 
 #include "dgpos/core/error.hpp"
 #include "dgpos/core/trajectory.hpp"
+#include "dgpos/sim/flight.hpp"
 #include "dgpos/photo/camera.hpp"
 #include "dgpos/photo/exterior_orientation.hpp"
 #include "dgpos/photo/points.hpp"
@@ -23,9 +24,7 @@
 namespace dgpos::sim {
 
 /// A photogrammetric strip: [begin, end] of straight, level flight.
-struct StripWindow {
-  GpsTime begin, end;
-};
+// StripWindow (start, end, heading, height, line) comes from the flight simulator.
 
 struct StripDetectOptions {
   double max_course_rate_rad_s = 2.0 * 0.017453292519943295;  ///< |d course/dt| over ±1 s [rad/s]

@@ -1,0 +1,60 @@
+#pragma once
+/// @file
+/// The mission file (`mission.yaml`) that `dgpos run` processes: which data, and how to
+/// process them. Keys and defaults in docs/pipeline.md; relative paths resolve against the
+/// mission file's folder.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "dgpos/core/error.hpp"
+#include "dgpos/core/time.hpp"
+#include "dgpos/fusion/options.hpp"
+#include "dgpos/io/config.hpp"
+
+namespace dgpos::pipeline {
+
+struct MissionConfig {
+  std::string name = "mission";
+  int gps_week = 0;  ///< for files tagged in seconds of week
+
+  // Data.
+  std::string imu_file, imu_format = "kfgins";
+  std::string imu_grade = "navigation";  ///< selects the filter's default sensor spec
+  std::string gnss_solution_file, gnss_solution_format = "rtklib";  ///< loose coupling from a solution
+  std::string rover_obs, base_obs;                ///< or DGPS from RINEX
+  std::vector<std::string> nav_files;
+  std::optional<Eigen::Vector3d> base_xyz_m;      ///< base antenna ECEF [m]
+  Eigen::Vector3d l_ba_frd_m = Eigen::Vector3d::Zero();  ///< IMU -> antenna lever arm, FRD [m]
+  std::string camera_file, events_file, image_points_file, checkpoints_file, reference_eo_file, dem_file;
+  std::optional<double> ground_height_m;         ///< single-ray georeferencing onto this height
+  std::string truth_file;                        ///< optional truth trajectory (simulations)
+
+  // Processing.
+  std::string prefilter = "none";   ///< none|butterworth|dither|bartlett|hann|hamming|blackman|kaiser|remez|ls|ls+denoise
+  std::string prefilter_config;     ///< YAML for the prefilter stage (optional)
+  std::string integration = "lc";   ///< lc (decentralised) | tc (centralised)
+  bool smooth = true, adaptive = false, calibrate = false;
+  std::optional<std::pair<double, double>> static_window_sow;
+  std::string crs;                  ///< "" = Transverse Mercator centred on the mission
+  fusion::Options fusion;           ///< filter options (sensor spec from imu_grade unless given)
+
+  /// Where each key came from, for error messages.
+  std::string path;
+
+  bool Validate(std::string* why) const;
+  bool HasRinex() const { return !rover_obs.empty(); }
+  bool HasPhoto() const { return !camera_file.empty() && !events_file.empty(); }
+};
+
+/// Read a mission from a loaded config (after --set overrides). Unknown top-level keys and
+/// wrong types are errors naming FILE:LINE:key.
+Result<MissionConfig> MissionFromConfig(const io::Config& cfg);
+
+/// The filter's sensor spec for an IMU grade (ideal|navigation|tactical|consumer), from the
+/// same numbers the simulator uses (sim::GradeModel), converted to fusion::ImuErrorSpec.
+std::optional<fusion::ImuErrorSpec> FilterSpecForGrade(const std::string& grade);
+
+}  // namespace dgpos::pipeline

@@ -1,0 +1,187 @@
+#include "dgpos/pipeline/mission_report.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "dgpos/core/rotation.hpp"
+#include "dgpos/core/units.hpp"
+#include "dgpos/geodesy/projection.hpp"
+#include "dgpos/geodesy/wgs84.hpp"
+#include "dgpos/report/html_report.hpp"
+
+namespace dgpos::pipeline {
+namespace {
+
+std::string F(double v, int d = 3) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", d, v);
+  return b;
+}
+
+std::vector<std::string> StatsRow(const std::string& name, const ComponentStats& s, double scale, int d) {
+  return {name, std::to_string(s.n), F(s.mean * scale, d), F(s.std * scale, d), F(s.rms * scale, d), F(s.max_dev * scale, d)};
+}
+
+}  // namespace
+
+nlohmann::json MissionConfigJson(const MissionConfig& m) {
+  nlohmann::json j;
+  j["name"] = m.name;
+  j["gps_week"] = m.gps_week;
+  j["imu"] = {{"file", m.imu_file}, {"format", m.imu_format}, {"grade", m.imu_grade}};
+  j["gnss"] = {{"solution", m.gnss_solution_file}, {"rover", m.rover_obs}, {"base", m.base_obs}, {"nav", m.nav_files},
+               {"lever_arm_frd_m", {m.l_ba_frd_m.x(), m.l_ba_frd_m.y(), m.l_ba_frd_m.z()}}};
+  if (m.base_xyz_m) j["gnss"]["base_xyz_m"] = {m.base_xyz_m->x(), m.base_xyz_m->y(), m.base_xyz_m->z()};
+  j["camera"] = m.camera_file;
+  j["events"] = m.events_file;
+  j["image_points"] = m.image_points_file;
+  j["checkpoints"] = m.checkpoints_file;
+  j["reference_eo"] = m.reference_eo_file;
+  j["processing"] = {{"prefilter", m.prefilter}, {"integration", m.integration}, {"smooth", m.smooth},
+                     {"adaptive", m.adaptive}, {"calibrate", m.calibrate}, {"crs", m.crs}};
+  const auto& s = m.fusion.imu;
+  j["filter_imu_spec"] = {{"gyro_arw_deg_sqrt_h", s.gyro_arw / kDegPerSqrtHour},
+                          {"accel_vrw_mps_sqrt_h", s.accel_vrw / kMpsPerSqrtHour},
+                          {"gyro_bias_deg_h", s.gyro_bias_sd / kDegPerHour},
+                          {"accel_bias_ug", s.accel_bias_sd / kMicroG}};
+  return j;
+}
+
+std::string RenderMissionReport(const MissionReportData& d) {
+  report::HtmlReport r("dgpos mission report — " + d.mission_name);
+  r.AddParagraph("Direct georeferencing by INS/DGPS (Skaloud 1999). Mapping frame: " +
+                 (d.crs.empty() ? std::string("(none)") : d.crs));
+  for (const auto& n : d.notes) r.AddNote(n);
+
+  r.AddHeading("Stages");
+  std::vector<std::vector<std::string>> rows;
+  double total = 0;
+  for (const auto& s : d.stages) {
+    rows.push_back({s.name, F(s.seconds, 3), s.figures.dump()});
+    total += s.seconds;
+  }
+  rows.push_back({"total", F(total, 3), ""});
+  r.AddTable({"stage", "time [s]", "key figures"}, rows);
+
+  if (d.traj && !d.traj->records.empty()) {
+    const auto& R = d.traj->records;
+    const size_t step = std::max<size_t>(1, R.size() / 4000);
+    const double lon0 = R[R.size() / 2].lon_rad;
+    const auto tm = geodesy::MapProjection::TransverseMercator(lon0);
+    report::XySeries track{"trajectory", {}, {}, true, "#1f77b4"};
+    std::vector<double> t, h, sdh, sdv, sdr, sdp, sdy;
+    for (size_t i = 0; i < R.size(); i += step) {
+      const auto p = tm.Forward(R[i].lat_rad, R[i].lon_rad);
+      track.x.push_back(p.easting);
+      track.y.push_back(p.northing);
+      t.push_back(SecondsBetween(R[i].t, R.front().t));
+      h.push_back(R[i].h_m);
+      if (R[i].sd) {
+        const auto& s = *R[i].sd;
+        sdh.push_back(std::hypot(s[0], s[1]));
+        sdv.push_back(s[2]);
+        sdr.push_back(s[6] / kArcsec);
+        sdp.push_back(s[7] / kArcsec);
+        sdy.push_back(s[8] / kArcsec);
+      }
+    }
+    std::vector<report::XySeries> ser{track};
+    if (!d.eo.empty()) {
+      report::XySeries pc{"photo centres", {}, {}, false, "#d62728"};
+      for (const auto& e : d.eo) {
+        const auto p = tm.Forward(e.lat_rad, e.lon_rad);
+        pc.x.push_back(p.easting);
+        pc.y.push_back(p.northing);
+      }
+      ser.push_back(pc);
+    }
+    r.AddHeading("Trajectory");
+    r.AddXyPlot("Ground track (TM at the mission's central meridian)", "easting [m]", "northing [m]", ser);
+    r.AddChart("Ellipsoidal height", "t [s]", "h [m]", t, {"h"}, {h});
+    if (sdh.size() == t.size()) {
+      r.AddChart("Position 1-sigma", "t [s]", "[m]", t, {"horizontal", "vertical"}, {sdh, sdv}, true);
+      r.AddChart("Attitude 1-sigma", "t [s]", "[arcsec]", t, {"roll", "pitch", "heading"}, {sdr, sdp, sdy}, true);
+    }
+  }
+
+  if (d.gnss && !d.gnss->fixes.empty()) {
+    std::vector<double> t, q, ns, sdh;
+    const auto& G = d.gnss->fixes;
+    const size_t step = std::max<size_t>(1, G.size() / 4000);
+    for (size_t i = 0; i < G.size(); i += step) {
+      t.push_back(SecondsBetween(G[i].t, G.front().t));
+      q.push_back(G[i].quality);
+      ns.push_back(G[i].num_sats);
+      sdh.push_back(std::hypot(G[i].sd_enu_m.x(), G[i].sd_enu_m.y()));
+    }
+    r.AddHeading("GNSS");
+    r.AddChart("Satellites and fix status (1 fixed, 2 float, 5 single)", "t [s]", "", t, {"satellites", "quality"}, {ns, q});
+    r.AddChart("GNSS horizontal 1-sigma", "t [s]", "[m]", t, {"sd horizontal"}, {sdh}, true);
+  }
+
+  for (const auto& s : d.spectra) {
+    if (s.f_hz.empty()) continue;
+    r.AddHeading("IMU spectrum: " + s.label, 3);
+    r.AddChart("Amplitude spectrum, " + s.label, "f [Hz]", "amplitude", s.f_hz,
+               {"gyro x", "gyro y", "gyro z", "accel x", "accel y", "accel z"}, s.amplitude, true);
+  }
+  for (const auto& n : d.noise) {
+    if (n.t_s.empty()) continue;
+    r.AddChart("Noise model per window, " + n.channel + " (thesis Figs 4.9/4.10)", "t [s]", "", n.t_s,
+               {"gamma", "sigma^2", "sigma_w^2"}, {n.gamma, n.sigma2, n.sigma_w2});
+  }
+
+  if (!d.truth_t.empty()) {
+    r.AddHeading("Errors against the simulation truth");
+    std::vector<std::vector<double>> c(6);
+    for (const auto& e : d.truth_err)
+      for (int k = 0; k < 6; ++k) c[k].push_back(k < 3 ? e[k] : e[k] / kArcsec);
+    r.AddChart("Position error (computed - truth)", "t [s]", "[m]", d.truth_t, {"east", "north", "up"}, {c[0], c[1], c[2]});
+    r.AddChart("Attitude error (computed - truth)", "t [s]", "[arcsec]", d.truth_t, {"roll", "pitch", "heading"},
+               {c[3], c[4], c[5]});
+  }
+
+  if (!d.delay_scan_s.empty()) {
+    std::vector<double> ms, cost;
+    for (size_t i = 0; i < d.delay_scan_s.size(); ++i) {
+      ms.push_back(d.delay_scan_s[i] * 1e3);
+      cost.push_back(std::sqrt(d.delay_scan_cost[i]) / kArcsec);
+    }
+    r.AddHeading("Camera delay calibration (thesis Fig. 6.5)");
+    r.AddChart("Boresight scatter vs assumed delay", "delay [ms]", "sqrt(sum of variances) [arcsec]", ms, {"scatter"}, {cost});
+  }
+
+  if (!d.eo_diff.empty()) {
+    r.AddHeading("INS/DGPS minus reference EO per photo (thesis Figs 7.5, 7.6, 7.9)");
+    std::vector<double> idx;
+    std::vector<std::vector<double>> c(6);
+    for (size_t i = 0; i < d.eo_diff.size(); ++i) {
+      idx.push_back(static_cast<double>(i + 1));
+      for (int k = 0; k < 6; ++k) c[k].push_back(k < 3 ? d.eo_diff[i][k] : d.eo_diff[i][k] / kArcsec);
+    }
+    r.AddChart("Position differences", "photo #", "[m]", idx, {"east", "north", "height"}, {c[0], c[1], c[2]});
+    r.AddChart("Attitude differences", "photo #", "[arcsec]", idx, {"roll", "pitch", "azimuth"}, {c[3], c[4], c[5]});
+    std::vector<std::vector<std::string>> t;
+    for (const char* k : {"east_m", "north_m", "height_m"})
+      if (d.eo_vs_reference.count(k)) t.push_back(StatsRow(std::string(k) + " [m]", d.eo_vs_reference.at(k), 1.0, 3));
+    for (const char* k : {"roll_rad", "pitch_rad", "azimuth_rad"})
+      if (d.eo_vs_reference.count(k))
+        t.push_back(StatsRow(std::string(k).substr(0, std::string(k).size() - 4) + " [arcsec]", d.eo_vs_reference.at(k),
+                             1.0 / kArcsec, 1));
+    r.AddTable({"component", "n", "mean", "std", "rms", "max dev"}, t);
+  }
+
+  if (!d.cp_diff.empty()) {
+    r.AddHeading("Check points without ground control (thesis Fig. 7.10)");
+    report::XySeries s{"dE, dN [m]", {}, {}, false, "#2ca02c"};
+    for (const auto& v : d.cp_diff) { s.x.push_back(v.x()); s.y.push_back(v.y()); }
+    r.AddXyPlot("Horizontal residuals (computed - reference)", "dE [m]", "dN [m]", {s});
+    std::vector<std::vector<std::string>> t;
+    for (const char* k : {"de_m", "dn_m", "dh_m"})
+      if (d.checkpoints.count(k)) t.push_back(StatsRow(k, d.checkpoints.at(k), 1.0, 3));
+    r.AddTable({"component [m]", "n", "mean", "std", "rms", "max dev"}, t);
+  }
+  return r.Render();
+}
+
+}  // namespace dgpos::pipeline

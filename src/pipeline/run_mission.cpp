@@ -1,0 +1,392 @@
+#include "dgpos/pipeline/run_mission.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "dgpos/core/rotation.hpp"
+#include "dgpos/core/units.hpp"
+#include "dgpos/fusion/integrate.hpp"
+#include "dgpos/geodesy/wgs84.hpp"
+#include "dgpos/gnss/rtk.hpp"
+#include "dgpos/io/atomic_file.hpp"
+#include "dgpos/io/gnss_solution_io.hpp"
+#include "dgpos/io/imu_io.hpp"
+#include "dgpos/io/photo_io.hpp"
+#include "dgpos/io/rinex.hpp"
+#include "dgpos/io/trajectory_io.hpp"
+#include "dgpos/photo/calibration.hpp"
+#include "dgpos/photo/camera.hpp"
+#include "dgpos/photo/exterior_orientation.hpp"
+#include "dgpos/photo/georef.hpp"
+#include "dgpos/pipeline/mission_report.hpp"
+
+namespace dgpos::pipeline {
+namespace fs = std::filesystem;
+
+ComponentStats Stats(const std::vector<double>& d) {
+  ComponentStats s;
+  s.n = static_cast<int>(d.size());
+  if (d.empty()) return s;
+  double sum = 0, sq = 0;
+  for (double x : d) { sum += x; sq += x * x; s.max_dev = std::max(s.max_dev, std::abs(x)); }
+  s.mean = sum / s.n;
+  s.rms = std::sqrt(sq / s.n);
+  double v = 0;
+  for (double x : d) v += (x - s.mean) * (x - s.mean);
+  s.std = s.n > 1 ? std::sqrt(v / (s.n - 1)) : 0.0;
+  return s;
+}
+
+namespace {
+
+nlohmann::json StatsJson(const ComponentStats& s, double scale = 1.0) {
+  return {{"n", s.n}, {"mean", s.mean * scale}, {"std", s.std * scale}, {"rms", s.rms * scale}, {"max_dev", s.max_dev * scale}};
+}
+
+template <class T>
+T Take(Result<T> r) {
+  if (!r) throw DataError(r.error());
+  return std::move(r).value();
+}
+void Ok(const Result<bool>& r) {
+  if (!r) throw DataError(r.error());
+}
+
+/// A folder whose files move into the output folder only on success.
+class Staging {
+ public:
+  explicit Staging(std::string out) : out_(std::move(out)) {
+    dir_ = out_ + "/.dgpos-staging-" + std::to_string(::getpid());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  ~Staging() {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  std::string operator()(const std::string& name) const { return dir_ + "/" + name; }
+  void Commit() {
+    for (const auto& e : fs::directory_iterator(dir_)) fs::rename(e.path(), fs::path(out_) / e.path().filename());
+  }
+
+ private:
+  std::string out_, dir_;
+};
+
+GnssSolution SolutionFromRtk(const std::vector<gnss::RtkEpochResult>& r) {
+  GnssSolution s;
+  for (const auto& e : r) {
+    if (e.quality == 0) continue;
+    const geodesy::Geodetic g = geodesy::GeodeticFromEcef(e.r_e);
+    GnssFix f;
+    f.t = e.t;
+    f.lat_rad = g.lat;
+    f.lon_rad = g.lon;
+    f.h_m = g.h;
+    const Eigen::Matrix3d C_l_e = geodesy::C_e_l(g.lat, g.lon).transpose();
+    const Eigen::Matrix3d P = C_l_e * e.cov_r_e * C_l_e.transpose();
+    f.sd_enu_m = P.diagonal().cwiseMax(0.0).cwiseSqrt();
+    f.v_enu_mps = C_l_e * e.v_e;
+    f.quality = e.quality;
+    f.num_sats = e.num_sats;
+    f.ratio = e.ratio;
+    s.fixes.push_back(f);
+  }
+  return s;
+}
+
+}  // namespace
+
+Result<MissionResult> RunMission(const MissionConfig& m, const std::string& out_dir, const RunOptions& opt) {
+  try {
+    std::string why;
+    if (!m.Validate(&why)) return Error{m.path, 0, "", why};
+    fs::create_directories(out_dir);
+    Staging st(out_dir);
+    MissionResult res;
+    MissionReportData rep;
+    rep.mission_name = m.name;
+    auto t_all = std::chrono::steady_clock::now();
+    auto stage = [&](const std::string& name, auto&& fn) {
+      if (opt.on_stage) opt.on_stage(name);
+      StageRecord rec;
+      rec.name = name;
+      const auto t0 = std::chrono::steady_clock::now();
+      ProgressBar bar(name, !opt.quiet);
+      fn(rec, bar.fn());
+      bar.Finish();
+      rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      res.stages.push_back(rec);
+    };
+
+    // 1. Read the IMU.
+    ImuSeries imu;
+    stage("read", [&](StageRecord& r, const ProgressFn&) {
+      io::ImuReadOptions ro;
+      ro.gps_week = m.gps_week;
+      imu = Take(io::ReadImu(m.imu_file, m.imu_format, ro));
+      r.figures["imu_samples"] = imu.size();
+      r.figures["imu_rate_hz"] = imu.nominal_rate_hz;
+      r.figures["imu_span_s"] = SecondsBetween(imu.samples.back().t, imu.samples.front().t);
+    });
+    rep.imu_raw = &imu;
+
+    // 2. Prefilter (band-limiting / de-noising of the raw increments).
+    ImuSeries imu_filtered;
+    const ImuSeries* imu_used = &imu;
+    if (m.prefilter != "none") {
+      stage("prefilter", [&](StageRecord& r, const ProgressFn& p) {
+        auto out = RunPrefilterStage(imu, m.prefilter, m.prefilter_config, p, &rep);
+        imu_filtered = Take(std::move(out));
+        imu_used = &imu_filtered;
+        r.figures["method"] = m.prefilter;
+        r.figures["tag_shift_s"] = imu_filtered.tag_shift_ns * 1e-9;
+      });
+    }
+
+    // 3. GNSS: a given solution, or DGPS from the RINEX files.
+    GnssSolution gnss;
+    stage("gnss", [&](StageRecord& r, const ProgressFn& p) {
+      if (!m.gnss_solution_file.empty()) {
+        gnss = Take(io::ReadGnssSolution(m.gnss_solution_file, m.gnss_solution_format, m.gps_week));
+        r.figures["source"] = m.gnss_solution_file;
+      } else {
+        const gnss::ObsData rover = Take(io::ReadRinexObs(m.rover_obs));
+        const gnss::ObsData base = Take(io::ReadRinexObs(m.base_obs));
+        gnss::NavData nav = Take(io::ReadRinexNav(m.nav_files.front()));
+        for (size_t i = 1; i < m.nav_files.size(); ++i) io::MergeNav(Take(io::ReadRinexNav(m.nav_files[i])), &nav);
+        if (!m.base_xyz_m) throw DataError(m.path, 0, "gnss.base_xyz_m", "the base position is required for DGPS");
+        gnss::RtkOptions ro;
+        ro.direction = gnss::RtkDirection::kCombined;
+        const auto sol = gnss::ProcessRtk(rover, base, nav, *m.base_xyz_m, ro, p);
+        gnss = SolutionFromRtk(sol);
+        GnssSolution all = gnss;
+        Ok(io::WriteRtklibPos(st("gnss.pos"), all, "dgpos rtk (combined forward/backward)"));
+        rep.rtk = sol;
+        r.figures["rover_epochs"] = rover.epochs.size();
+      }
+      size_t fixed = 0;
+      for (const auto& f : gnss.fixes) fixed += f.quality == 1;
+      r.figures["epochs"] = gnss.fixes.size();
+      r.figures["fixed_percent"] = gnss.fixes.empty() ? 0.0 : 100.0 * fixed / gnss.fixes.size();
+      if (gnss.fixes.empty()) throw DataError(m.rover_obs.empty() ? m.gnss_solution_file : m.rover_obs, 0, "", "no GNSS solution epochs");
+    });
+    rep.gnss = &gnss;
+
+    // 4. INS/GNSS Kalman filter and RTS smoother.
+    fusion::IntegrationResult integ;
+    stage("integrate", [&](StageRecord& r, const ProgressFn& p) {
+      if (m.integration == "tc")
+        throw DataError(m.path, 0, "processing.integration",
+                        "tight coupling is not available in this build of the pipeline; use lc");
+      integ = Take(fusion::IntegrateLooselyCoupled(*imu_used, gnss, m.fusion, p));
+      r.figures["gnss_used"] = integ.gnss_used;
+      r.figures["gnss_rejected"] = integ.gnss_rejected;
+      r.figures["alignment"] = integ.alignment.method;
+      r.figures["initial_heading_deg"] = integ.alignment.heading_rad / kDeg;
+      r.figures["smoother_bytes"] = integ.smoother_bytes;
+    });
+    const Trajectory& traj = m.smooth && !integ.smoothed.records.empty() ? integ.smoothed : integ.forward;
+    rep.traj = &traj;
+    rep.forward = &integ.forward;
+    stage("write-trajectory", [&](StageRecord& r, const ProgressFn&) {
+      Ok(io::WriteTrajectoryCsv(st("trajectory.csv"), traj));
+      Ok(io::WriteSbet(st("sbet.out"), traj));
+      if (m.smooth) Ok(io::WriteTrajectoryCsv(st("trajectory_forward.csv"), integ.forward));
+      r.figures["records"] = traj.records.size();
+    });
+
+    // 5. Against a truth trajectory (simulations).
+    Trajectory truth;
+    if (!m.truth_file.empty()) {
+      stage("truth", [&](StageRecord& r, const ProgressFn&) {
+        truth = Take(io::ReadTrajectoryCsv(m.truth_file));
+        std::vector<double> de, dn, du, droll, dpitch, dhead;
+        for (size_t i = 0; i < traj.records.size(); i += std::max<size_t>(1, traj.records.size() / 20000)) {
+          const auto& e = traj.records[i];
+          auto t = InterpolateTrajectory(truth, e.t);
+          if (!t) continue;
+          const Eigen::Vector3d d = geodesy::EnuOffset({t.value().lat_rad, t.value().lon_rad, t.value().h_m},
+                                                       {e.lat_rad, e.lon_rad, e.h_m});
+          const RollPitchHeading a = RollPitchHeadingFromC_l_b(e.C_l_b), b = RollPitchHeadingFromC_l_b(t.value().C_l_b);
+          de.push_back(d.x()); dn.push_back(d.y()); du.push_back(d.z());
+          droll.push_back(WrapPi(a.roll - b.roll)); dpitch.push_back(WrapPi(a.pitch - b.pitch));
+          dhead.push_back(WrapPi(a.heading - b.heading));
+          rep.truth_t.push_back(SecondsBetween(e.t, traj.records.front().t));
+          rep.truth_err.push_back({d.x(), d.y(), d.z(), droll.back(), dpitch.back(), dhead.back()});
+        }
+        r.figures["east_m"] = StatsJson(Stats(de));
+        r.figures["north_m"] = StatsJson(Stats(dn));
+        r.figures["up_m"] = StatsJson(Stats(du));
+        r.figures["roll_arcsec"] = StatsJson(Stats(droll), 1.0 / kArcsec);
+        r.figures["pitch_arcsec"] = StatsJson(Stats(dpitch), 1.0 / kArcsec);
+        r.figures["heading_arcsec"] = StatsJson(Stats(dhead), 1.0 / kArcsec);
+      });
+    }
+
+    // 6. Photogrammetry: calibration, exterior orientation, georeferencing.
+    if (m.HasPhoto()) {
+      photo::Camera cam = Take(io::ReadCamera(m.camera_file));
+      const auto events = Take(io::ReadEvents(m.events_file));
+      const std::string crs =
+          m.crs.empty() ? photo::MappingFrame::MissionTmDefinition(photo::MissionCentralMeridian(traj, events)) : m.crs;
+      const photo::MappingFrame frame = Take(photo::MappingFrame::FromDefinition(crs));
+      std::vector<photo::ReferencePair> pairs;
+      std::vector<photo::ExteriorOrientation> reference;
+      if (!m.reference_eo_file.empty()) {
+        reference = Take(io::ReadEoCsvComplete(m.reference_eo_file, crs));
+        pairs = Take(photo::MatchReference(events, reference));
+      }
+      if (m.calibrate) {
+        stage("calibrate", [&](StageRecord& r, const ProgressFn&) {
+          io::CalibrationReport cr;
+          cr.camera_in = cam;
+          cr.crs = crs;
+          cr.delay = Take(photo::CalibrateDelay(traj, pairs));
+          cam.delay_s = cr.delay.delay_s;
+          cam.boresight = cr.delay.boresight.boresight;
+          cr.lever_arm = Take(photo::CheckLeverArm(traj, pairs, cam));
+          Ok(io::WriteCalibJson(st("calib.json"), cr));
+          r.figures["delay_ms"] = cam.delay_s * 1e3;
+          r.figures["delay_sigma_ms"] = cr.delay.sigma_s * 1e3;
+          r.figures["boresight_deg"] = {cam.boresight.omega / kDeg, cam.boresight.phi / kDeg, cam.boresight.kappa / kDeg};
+          r.figures["boresight_std_arcsec"] = {cr.delay.boresight.std_rad.x() / kArcsec, cr.delay.boresight.std_rad.y() / kArcsec,
+                                               cr.delay.boresight.std_rad.z() / kArcsec};
+          r.figures["images_used"] = cr.delay.boresight.n_used;
+          rep.delay_scan_s = cr.delay.scan_delay_s;
+          rep.delay_scan_cost = cr.delay.scan_cost_rad2;
+        });
+      }
+      std::vector<photo::ExteriorOrientation> eo;
+      stage("eo", [&](StageRecord& r, const ProgressFn&) {
+        eo = Take(photo::ComputeExteriorOrientation(traj, events, cam, frame));
+        Ok(io::WriteEoCsv(st("eo.csv"), eo, crs));
+        Ok(io::WritePix4dEo(st("eo_pix4d.csv"), eo, crs));
+        Ok(io::WriteMetashapeEo(st("eo_metashape.txt"), eo, crs));
+        Ok(io::WriteMicMacEo(st("eo_micmac.txt"), eo));
+        r.figures["photos"] = eo.size();
+        if (!reference.empty()) {
+          std::map<std::string, const photo::ExteriorOrientation*> ref;
+          for (const auto& x : reference) ref[x.photo_id] = &x;
+          std::vector<double> de, dn, dh, droll, dpitch, daz;
+          for (const auto& x : eo) {
+            auto it = ref.find(x.photo_id);
+            if (it == ref.end()) continue;
+            const auto& y = *it->second;
+            const Eigen::Vector3d d = geodesy::EnuOffset({y.lat_rad, y.lon_rad, y.h_m}, {x.lat_rad, x.lon_rad, x.h_m});
+            // Attitude difference in the camera frame: x_c forward (roll), y_c left (-pitch), z_c up (-azimuth).
+            const Eigen::Vector3d a = LogSO3(y.C_e_c.transpose() * x.C_e_c);
+            de.push_back(d.x()); dn.push_back(d.y()); dh.push_back(d.z());
+            droll.push_back(a.x()); dpitch.push_back(-a.y()); daz.push_back(-a.z());
+            rep.eo_diff_id.push_back(x.photo_id);
+            rep.eo_diff.push_back({d.x(), d.y(), d.z(), a.x(), -a.y(), -a.z()});
+          }
+          res.eo_vs_reference["east_m"] = Stats(de);
+          res.eo_vs_reference["north_m"] = Stats(dn);
+          res.eo_vs_reference["height_m"] = Stats(dh);
+          res.eo_vs_reference["roll_rad"] = Stats(droll);
+          res.eo_vs_reference["pitch_rad"] = Stats(dpitch);
+          res.eo_vs_reference["azimuth_rad"] = Stats(daz);
+          for (const auto& [k, s] : res.eo_vs_reference)
+            r.figures["vs_reference"][k] = k.find("_rad") != std::string::npos ? StatsJson(s, 1.0 / kArcsec) : StatsJson(s);
+        }
+      });
+      rep.eo = eo;
+      rep.crs = crs;
+      if (!m.image_points_file.empty()) {
+        stage("georef", [&](StageRecord& r, const ProgressFn&) {
+          const auto meas = Take(io::ReadImagePoints(m.image_points_file));
+          std::vector<photo::GroundPoint> ground;
+          if (m.ground_height_m || !m.dem_file.empty()) {
+            std::map<std::string, const photo::ExteriorOrientation*> by_id;
+            for (const auto& x : eo) by_id[x.photo_id] = &x;
+            std::optional<photo::DemGrid> dem;
+            if (!m.dem_file.empty()) dem = Take(io::ReadXyzDem(m.dem_file));
+            for (const auto& ip : meas) {
+              auto it = by_id.find(ip.photo_id);
+              if (it == by_id.end()) continue;
+              Eigen::Vector3d r_e;
+              const bool okr = dem ? photo::GeoreferenceSingleRayDem(*it->second, cam, ip.xy_m, *dem, frame,
+                                                                     m.ground_height_m.value_or(0.0), &r_e)
+                                   : photo::GeoreferenceSingleRay(*it->second, cam, ip.xy_m, *m.ground_height_m, &r_e);
+              if (!okr) continue;
+              photo::GroundPoint g;
+              g.point_id = ip.point_id;
+              g.r_e = r_e;
+              const geodesy::Geodetic gg = geodesy::GeodeticFromEcef(r_e);
+              g.lat_rad = gg.lat; g.lon_rad = gg.lon; g.h_m = gg.h;
+              const auto en = frame.Forward(gg.lat, gg.lon);
+              g.easting_m = en.easting; g.northing_m = en.northing;
+              g.images = {ip.photo_id};
+              ground.push_back(g);
+            }
+            r.figures["method"] = dem ? "single ray onto the DEM" : "single ray onto the given height";
+          } else {
+            const auto sum = photo::IntersectImagePoints(eo, cam, meas);
+            ground = sum.points;
+            r.figures["method"] = "multi-ray forward intersection with fixed EO";
+            r.figures["single_image_points"] = sum.single_image_points.size();
+            r.figures["failed_points"] = sum.failed_points.size();
+          }
+          Ok(io::WriteGroundPointsCsv(st("ground.csv"), ground, crs));
+          r.figures["points"] = ground.size();
+          if (!m.checkpoints_file.empty()) {
+            const auto cps = Take(io::ReadControlPoints(m.checkpoints_file, &frame));
+            std::map<std::string, const photo::GroundPoint*> gp;
+            for (const auto& g : ground) gp.emplace(g.point_id, &g);  // first (multi-ray: the only) solution
+            std::string csv = "point_id,de_m,dn_m,dh_m,easting_m,northing_m,height_m,ref_easting_m,ref_northing_m,ref_height_m\n";
+            std::vector<double> de, dn, dh;
+            for (const auto& c : cps) {
+              if (!c.is_check) continue;
+              auto it = gp.find(c.point_id);
+              if (it == gp.end()) continue;
+              const photo::GroundPoint& g = *it->second;
+              const Eigen::Vector3d d = geodesy::EnuOffset({c.lat_rad, c.lon_rad, c.h_m}, {g.lat_rad, g.lon_rad, g.h_m});
+              const auto ref_en = frame.Forward(c.lat_rad, c.lon_rad);
+              char b[512];
+              std::snprintf(b, sizeof b, "%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", c.point_id.c_str(), d.x(),
+                            d.y(), d.z(), g.easting_m, g.northing_m, g.h_m, ref_en.easting, ref_en.northing, c.h_m);
+              csv += b;
+              de.push_back(d.x()); dn.push_back(d.y()); dh.push_back(d.z());
+              rep.cp_id.push_back(c.point_id);
+              rep.cp_diff.push_back(d);
+            }
+            Ok(io::WriteFileAtomic(st("checkpoints.csv"), csv));
+            res.checkpoints["de_m"] = Stats(de);
+            res.checkpoints["dn_m"] = Stats(dn);
+            res.checkpoints["dh_m"] = Stats(dh);
+            for (const auto& [k, s] : res.checkpoints) r.figures["checkpoints"][k] = StatsJson(s);
+          }
+        });
+      }
+    }
+
+    // 7. Summary and report.
+    nlohmann::json& S = res.summary;
+    S["dgpos_version"] = DGPOS_VERSION;
+    S["mission"] = m.name;
+    S["mission_file"] = m.path;
+    for (const auto& s : res.stages) S["stages"].push_back({{"name", s.name}, {"seconds", s.seconds}, {"figures", s.figures}});
+    S["total_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
+    S["config"] = MissionConfigJson(m);
+    rep.stages = res.stages;
+    rep.eo_vs_reference = res.eo_vs_reference;
+    rep.checkpoints = res.checkpoints;
+    if (opt.report) Ok(io::WriteFileAtomic(st("report.html"), RenderMissionReport(rep)));
+    Ok(io::WriteFileAtomic(st("summary.json"), S.dump(2) + "\n"));
+    st.Commit();
+    return res;
+  } catch (const DataError& e) {
+    return e.error();
+  } catch (const fs::filesystem_error& e) {
+    return Error{e.path1().string(), 0, "", e.code().message()};
+  }
+}
+
+}  // namespace dgpos::pipeline
