@@ -95,8 +95,8 @@ std::optional<ImuErrorModel> GradeModel(const std::string& grade) {
   };
   if (grade == "ideal") return m;
   if (grade == "navigation") {  // Litton LTN-90-100-like (thesis ch. 3, 4, 7)
-    m.gyro.bias = Eigen::Vector3d(0.004, -0.003, 0.005) * kDegPerHour;
-    m.gyro.gm_sigma = 0.003 * kDegPerHour;
+    m.gyro.bias = Eigen::Vector3d(0.003, -0.002, 0.004) * kDegPerHour;
+    m.gyro.gm_sigma = 0.002 * kDegPerHour;
     m.gyro.gm_tau_s = 3600.0;
     m.gyro.scale = Eigen::Vector3d(5, -4, 3) * kPpm;
     m.gyro.nonorth = nonorth(2.0 * kArcsec);
@@ -248,10 +248,14 @@ ImuSeries ApplyImuErrors(const ImuSeries& ideal, const ImuErrorModel& model, uin
   // Aliased dither spikes on the gyros (present whenever the IMU runs).
   if (model.dither_amplitude > 0.0 && !model.dither_hz.empty()) {
     NormalRng rng(StreamSeed(seed, kDitherPhase));
+    // One phase per frequency, shared by the three axes: each residual dither oscillates about
+    // a fixed axis, so it produces no coning (rectified) drift (docs/simulator.md "Dither").
     for (double f : model.dither_hz) {
-      const Eigen::Vector3d p(kTwoPi * rng.Uniform(), kTwoPi * rng.Uniform(), kTwoPi * rng.Uniform());
-      for (size_t i = 0; i < n; ++i)
-        for (int k = 0; k < 3; ++k) g[i][k] += SinIncrement(model.dither_amplitude, f, p[k], t0[i], t1[i]);
+      const double p = kTwoPi * rng.Uniform();
+      for (size_t i = 0; i < n; ++i) {
+        const double d = SinIncrement(model.dither_amplitude, f, p, t0[i], t1[i]);
+        for (int k = 0; k < 3; ++k) g[i][k] += d;
+      }
     }
   }
   Quantize(model.gyro.quantum, &g);
