@@ -65,6 +65,12 @@ Matrix3d CoarseAlignment(const Vector3d& omega_ib_b, const Vector3d& f_ib_b, dou
   return T_l * T_b.transpose();
 }
 
+double LatitudeFromStatic(const Vector3d& omega_ib_b, const Vector3d& f_ib_b) {
+  const Vector3d u = f_ib_b.normalized();
+  const double wu = omega_ib_b.dot(u);
+  return std::atan2(wu, (omega_ib_b - wu * u).norm());
+}
+
 Result<AlignmentReport> Align(const ImuSeries& imu, GpsTime t0, GpsTime t1, const AlignmentOptions& opt) {
   AlignmentReport rep;
   rep.t0 = t0;

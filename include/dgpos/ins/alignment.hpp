@@ -67,6 +67,11 @@ struct AlignmentReport {
 /// bias / g, azimuth ≈ east gyro drift / (Ω cos φ) (eq. (21)).
 Eigen::Matrix3d CoarseAlignment(const Eigen::Vector3d& omega_ib_b, const Eigen::Vector3d& f_ib_b, double lat, double h);
 
+/// Latitude [rad] from static mean rate and specific force in b (docs/ins.md eq. (28)): the
+/// Earth rate makes the angle 90° - φ with the up direction, φ = atan2(ω·u, |ω - (ω·u) u|),
+/// u = f/|f|. 1-sigma ≈ σ_ω / Ω (≈ 0.02° for navigation-grade gyros over 20 min).
+double LatitudeFromStatic(const Eigen::Vector3d& omega_ib_b, const Eigen::Vector3d& f_ib_b);
+
 /// Align on the static samples with t in (t0, t1]. Errors: too few samples (< 10 s), motion
 /// detected (|f| not within 0.5 % of g), non-finite data.
 Result<AlignmentReport> Align(const ImuSeries& imu, GpsTime t0, GpsTime t1, const AlignmentOptions& opt);
