@@ -1,0 +1,173 @@
+// Simulated IMU noise against its specification (docs/simulator.md "Tests").
+#include "dgpos/sim/imu_errors.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fftw3.h>
+
+#include <cmath>
+
+#include "dgpos/core/units.hpp"
+#include "dgpos/sim/kasdin.hpp"
+
+namespace dgpos::sim {
+namespace {
+
+ImuSeries Zeros(double rate_hz, double seconds) {
+  ImuSeries s;
+  s.nominal_rate_hz = rate_hz;
+  const int64_t step = static_cast<int64_t>(std::llround(1e9 / rate_hz));
+  const GpsTime t0 = GpsTime::FromWeekSow(1590, 381600.0);
+  for (long k = 1; k <= std::lround(seconds * rate_hz); ++k) {
+    ImuSample x;
+    x.t = t0 + k * step;
+    s.samples.push_back(x);
+  }
+  return s;
+}
+
+/// Overlapping Allan deviation of the rate whose increments are x (interval dt) at τ = m dt
+/// (IEEE Std 952-1997, eq. C.21): σ²(τ) = <(Θ_{k+2m} - 2Θ_{k+m} + Θ_k)²> / (2 τ²), Θ = Σ x.
+double AllanDev(const std::vector<double>& x, double dt, size_t m) {
+  std::vector<double> th(x.size() + 1, 0.0);
+  for (size_t i = 0; i < x.size(); ++i) th[i + 1] = th[i] + x[i];
+  double s = 0.0;
+  size_t n = 0;
+  for (size_t k = 0; k + 2 * m < th.size(); ++k, ++n) {
+    const double d = th[k + 2 * m] - 2.0 * th[k + m] + th[k];
+    s += d * d;
+  }
+  const double tau = m * dt;
+  return std::sqrt(s / n / (2.0 * tau * tau));
+}
+
+TEST(ImuErrors, WhiteNoiseAllanDeviationIsArwOverSqrtTau) {
+  ImuErrorModel m;
+  m.gyro.white = 0.1 * kDegPerSqrtHour;
+  m.accel.white = 50.0 * kMicroGPerSqrtHz;
+  const ImuSeries out = ApplyImuErrors(Zeros(100.0, 3600.0), m, 7);
+  std::vector<double> gx, az;
+  for (const auto& s : out.samples) {
+    gx.push_back(s.dtheta_b.x());
+    az.push_back(s.dv_b.z());
+  }
+  for (size_t mm : {100u, 1000u}) {  // τ = 1 s, 10 s
+    const double tau = mm * 0.01;
+    EXPECT_NEAR(AllanDev(gx, 0.01, mm), m.gyro.white / std::sqrt(tau), 0.05 * m.gyro.white / std::sqrt(tau));
+    EXPECT_NEAR(AllanDev(az, 0.01, mm), m.accel.white / std::sqrt(tau), 0.05 * m.accel.white / std::sqrt(tau));
+  }
+}
+
+TEST(ImuErrors, ConstantBiasAndScaleAreExact) {
+  ImuErrorModel m;
+  m.gyro.bias = Eigen::Vector3d(1, 2, 3) * kDegPerHour;
+  m.accel.scale = Eigen::Vector3d(100, 0, 0) * kPpm;
+  ImuSeries in = Zeros(100.0, 10.0);
+  for (auto& s : in.samples) s.dv_b = Eigen::Vector3d(0.1, 0, 0);
+  const ImuSeries out = ApplyImuErrors(in, m, 1);
+  EXPECT_NEAR(out.samples[5].dtheta_b.z(), 3 * kDegPerHour * 0.01, 1e-12 * 3 * kDegPerHour * 0.01);
+  EXPECT_NEAR(out.samples[5].dv_b.x(), 0.1 * (1 + 100e-6), 1e-15);
+}
+
+TEST(ImuErrors, QuantizationCarriesTheResidual) {
+  ImuErrorModel m;
+  m.gyro.quantum = 1.0 * kArcsec;
+  ImuSeries in = Zeros(100.0, 100.0);
+  for (auto& s : in.samples) s.dtheta_b = Eigen::Vector3d(0.37, -0.81, 2.2) * kArcsec;
+  const ImuSeries out = ApplyImuErrors(in, m, 1);
+  Eigen::Vector3d sum_in = Eigen::Vector3d::Zero(), sum_out = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < in.size(); ++i) {
+    sum_in += in.samples[i].dtheta_b;
+    sum_out += out.samples[i].dtheta_b;
+    const Eigen::Vector3d q = out.samples[i].dtheta_b / m.gyro.quantum;
+    EXPECT_LT((q - q.array().round().matrix()).norm(), 1e-9);
+    EXPECT_LE((sum_out - sum_in).cwiseAbs().maxCoeff(), 0.5 * m.gyro.quantum + 1e-12);
+  }
+}
+
+TEST(ImuErrors, SameSeedSameBitsOtherSeedOtherBits) {
+  ImuErrorModel m = *GradeModel("navigation");
+  const ImuSeries in = Zeros(64.0, 120.0);
+  const std::vector<VibrationWindow> vib{{in.samples[0].t, in.samples.back().t + 1, 1.0}};
+  const ImuSeries a = ApplyImuErrors(in, m, 5, vib), b = ApplyImuErrors(in, m, 5, vib), c = ApplyImuErrors(in, m, 6, vib);
+  bool differs = false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.samples[i].dtheta_b, b.samples[i].dtheta_b);
+    ASSERT_EQ(a.samples[i].dv_b, b.samples[i].dv_b);
+    differs |= a.samples[i].dtheta_b != c.samples[i].dtheta_b;
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(ImuErrors, NoVibrationOutsideTheWindows) {
+  ImuErrorModel m;
+  m.gyro.vibration = Eigen::Vector3d(0, 0.1, 0) * kDegPerSec;
+  const ImuSeries in = Zeros(64.0, 10.0);
+  const std::vector<VibrationWindow> vib{{in.samples[320].t, in.samples.back().t + 1, 1.0}};
+  const ImuSeries out = ApplyImuErrors(in, m, 3, vib);
+  EXPECT_EQ(out.samples[100].dtheta_b.y(), 0.0);
+  double mx = 0.0;
+  for (size_t i = 320; i < out.size(); ++i) mx = std::max(mx, std::abs(out.samples[i].dtheta_b.y()));
+  // 16 Hz sinusoid of 0.1 deg/s sampled at 64 Hz: increments 2 A/ω sin(ω dt/2) sin(phase_k)
+  // with 4 phases 90° apart, so the largest is between cos 45° and 1 times the peak.
+  const double w = kTwoPi * 16.0, dt = 1.0 / 64.0, A = 0.1 * kDegPerSec;
+  const double peak = 2.0 * A / w * std::sin(w * dt / 2.0);
+  EXPECT_LE(mx, peak * (1 + 1e-12));
+  EXPECT_GE(mx, peak * std::sqrt(0.5) * (1 - 1e-12));
+}
+
+TEST(Kasdin, FilterCoefficientsClosedForms) {
+  const auto rw = KasdinFilter(2.0, 5), diff = KasdinFilter(-2.0, 5), half = KasdinFilter(1.0, 3);
+  for (double h : rw) EXPECT_DOUBLE_EQ(h, 1.0);  // α = 2: random walk
+  EXPECT_DOUBLE_EQ(diff[0], 1.0);                // α = -2: first difference
+  EXPECT_DOUBLE_EQ(diff[1], -1.0);
+  EXPECT_DOUBLE_EQ(diff[2], 0.0);
+  EXPECT_DOUBLE_EQ(half[1], 0.5);                // α = 1: (k - 1 + 1/2)/k
+  EXPECT_DOUBLE_EQ(half[2], 0.5 * 1.5 / 2.0);
+}
+
+/// Slope of the log PSD vs log f between f_lo and f_hi (fraction of the sampling rate),
+/// averaged periodograms of 4096-sample Hann-windowed segments.
+double PsdSlope(const std::vector<double>& x, double f_lo, double f_hi) {
+  const int L = 4096;
+  std::vector<double> psd(L / 2 + 1, 0.0);
+  double* in = fftw_alloc_real(L);
+  fftw_complex* out = fftw_alloc_complex(L / 2 + 1);
+  fftw_plan p = fftw_plan_dft_r2c_1d(L, in, out, FFTW_ESTIMATE);
+  int segs = 0;
+  for (size_t s = 0; s + L <= x.size(); s += L / 2, ++segs) {
+    for (int i = 0; i < L; ++i) in[i] = x[s + i] * std::pow(std::sin(kPi * (i + 0.5) / L), 2);
+    fftw_execute(p);
+    for (int k = 0; k <= L / 2; ++k) psd[k] += out[k][0] * out[k][0] + out[k][1] * out[k][1];
+  }
+  fftw_destroy_plan(p);
+  fftw_free(in);
+  fftw_free(out);
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (int k = 1; k <= L / 2; ++k) {
+    const double f = static_cast<double>(k) / L;
+    if (f < f_lo || f > f_hi) continue;
+    const double lx = std::log(f), ly = std::log(psd[k] / segs);
+    sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly, ++n;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+TEST(Kasdin, PowerSpectrumSlopeIsMinusAlpha) {
+  NormalRng rng(11);
+  std::vector<double> w(1 << 18);
+  for (auto& v : w) v = rng();
+  // The exact PSD is |2 sin(π f)|^{-α}; over f in [0.002, 0.05] its log-log slope is -α
+  // to within 0.4 % (sin x ≈ x), so the estimate is checked to ±0.05 (periodogram scatter).
+  for (double alpha : {0.5, 1.0, 1.5}) {
+    const std::vector<double> x = KasdinNoise(alpha, w);
+    EXPECT_NEAR(PsdSlope(x, 0.002, 0.05), -alpha, 0.05) << "alpha " << alpha;
+  }
+  const std::vector<double> x = KasdinNoise(-2.0, w);  // differenced white noise (thesis γ = -2)
+  EXPECT_DOUBLE_EQ(x[10], w[10] - w[9]);
+  EXPECT_NEAR(PsdSlope(x, 0.002, 0.05), 2.0, 0.05);
+}
+
+}  // namespace
+}  // namespace dgpos::sim
