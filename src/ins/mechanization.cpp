@@ -17,7 +17,7 @@ using geodesy::kOmegaIe;
 
 /// Earth-model quantities at one point (docs/ins.md eq. (2)-(4)).
 struct EarthAt {
-  double M, N, coslat;
+  double M, N, coslat, tanlat;
   Vector3d omega_ie_l, omega_el_l;
 };
 
@@ -29,6 +29,7 @@ EarthAt Earth(double lat, double h, const Vector3d& v_eb_l) {
   e.N = kA / w;
   e.M = kA * (1.0 - kE2) / (w2 * w);
   e.coslat = c;
+  e.tanlat = s / c;
   e.omega_ie_l = Vector3d(0.0, kOmegaIe * c, kOmegaIe * s);
   const double Nh = e.N + h;
   e.omega_el_l = Vector3d(-v_eb_l.y() / (e.M + h), v_eb_l.x() / Nh, v_eb_l.x() * s / (c * Nh));
@@ -36,6 +37,21 @@ EarthAt Earth(double lat, double h, const Vector3d& v_eb_l) {
 }
 
 }  // namespace
+
+Eigen::Vector3d Mechanizer::Gravity(double lat, double h) {
+  // Normal gravity (geodesy::NormalGravity_l, exact) linearised about the last evaluation
+  // point and re-evaluated beyond 5 m in height or 2e-5 rad (130 m) in latitude: the
+  // neglected second-order terms are below 1e-10 m/s^2 (docs/ins.md eq. (6)).
+  if (!have_gravity_ || std::abs(h - g_h0_) > 5.0 || std::abs(lat - g_lat0_) > 2e-5) {
+    g_lat0_ = lat;
+    g_h0_ = h;
+    g0_ = geodesy::NormalGravity_l(lat, h);
+    dg_dh_ = (geodesy::NormalGravity_l(lat, h + 1.0) - geodesy::NormalGravity_l(lat, h - 1.0)) * 0.5;
+    dg_dlat_ = (geodesy::NormalGravity_l(lat + 1e-5, h) - geodesy::NormalGravity_l(lat - 1e-5, h)) * (0.5 / 1e-5);
+    have_gravity_ = true;
+  }
+  return g0_ + dg_dh_ * (h - g_h0_) + dg_dlat_ * (lat - g_lat0_);
+}
 
 bool MechanizerOptions::Validate(std::string* why) const {
   auto fail = [&](const char* w) {
@@ -78,7 +94,7 @@ StepStatus Mechanizer::Step(const ImuSample& s) {
     h_mid += r * (old.h - prev_h_);
   }
   const EarthAt e1 = Earth(lat_mid, h_mid, v_mid);
-  const Vector3d g_l = geodesy::NormalGravity_l(lat_mid, h_mid);
+  const Vector3d g_l = Gravity(lat_mid, h_mid);
   const Vector3d zeta1 = (e1.omega_ie_l + e1.omega_el_l) * dt;
 
   Vector3d dv_fb_b = dv;
@@ -106,23 +122,25 @@ StepStatus Mechanizer::Step(const ImuSample& s) {
   const double lat_new = old.lat + 0.5 * (old.v_eb_l.y() + v_new.y()) / (e1.M + h_m) * dt;
   const double lat_m = 0.5 * (old.lat + lat_new);
   const Vector3d v_m = 0.5 * (old.v_eb_l + v_new);
-  const EarthAt e2 = Earth(lat_m, h_m, v_m);
-  const double lon_new = old.lon + v_m.x() / ((e2.N + h_m) * e2.coslat) * dt;
+  // The true mid-point differs from the extrapolated one by O(dt^2): the radii and Earth rate
+  // of e1 serve (relative error < 1e-12); the transport rate takes the new mid velocity.
+  const double lon_new = old.lon + v_m.x() / ((e1.N + h_m) * std::cos(lat_m)) * dt;
+  const Vector3d omega_el_m(-v_m.y() / (e1.M + h_m), v_m.x() / (e1.N + h_m), v_m.x() * e1.tanlat / (e1.N + h_m));
 
   // --- Attitude (docs/ins.md eq. (8), (10)): two-sample coning, l rotation at the mid-point.
   Vector3d phi = dtheta;
   if (options_.coning) phi += dtheta_p.cross(dtheta) / 12.0;
-  const Vector3d zeta2 = (e2.omega_ie_l + e2.omega_el_l) * dt;
+  const Vector3d zeta2 = (e1.omega_ie_l + omega_el_m) * dt;
   const Matrix3d C_new = ExpSO3(-zeta2) * old.C_l_b * ExpSO3(phi);
 
   // Step record for the filter.
   last_.dt = dt;
   last_.omega_ib_b = dtheta / dt;
   last_.f_ib_b = dv / dt;
-  last_.C_l_b = old.C_l_b * ExpSO3(0.5 * phi);
+  last_.C_l_b = old.C_l_b + 0.5 * old.C_l_b * Skew(phi);  // first order: for F matrices only
   last_.f_ib_l = last_.C_l_b * last_.f_ib_b;
-  last_.omega_ie_l = e2.omega_ie_l;
-  last_.omega_el_l = e2.omega_el_l;
+  last_.omega_ie_l = e1.omega_ie_l;
+  last_.omega_el_l = omega_el_m;
   last_.g_l = g_l;
 
   prev_v_eb_l_ = old.v_eb_l;

@@ -113,8 +113,11 @@ class Mechanizer {
   Eigen::Vector3d prev_v_eb_l_ = Eigen::Vector3d::Zero();  ///< velocity one step back (extrapolation)
   double prev_lat_ = 0.0, prev_h_ = 0.0;
   bool have_prev_state_ = false;
-  // Height-aiding loop state.
-  double aid_dv_ = 0.0;
+  // Gravity linearisation (see Gravity()).
+  Eigen::Vector3d Gravity(double lat, double h);
+  bool have_gravity_ = false;
+  double g_lat0_ = 0.0, g_h0_ = 0.0;
+  Eigen::Vector3d g0_ = Eigen::Vector3d::Zero(), dg_dh_ = Eigen::Vector3d::Zero(), dg_dlat_ = Eigen::Vector3d::Zero();
 };
 
 /// Convenience: mechanize a whole series from `initial` (whose t must be before the first
