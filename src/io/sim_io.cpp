@@ -2,6 +2,9 @@
 #include "dgpos/io/sim_io.hpp"
 
 #include <charconv>
+#include <filesystem>
+#include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <set>
 #include <sstream>
@@ -210,8 +213,13 @@ Result<sim::Scenario> ScenarioFromConfig(const Config& cfg, const std::string& g
 
 namespace {
 
-std::string Num(double x) {
+/// A value given in SI as `si`, written in the unit `unit`: 15 significant digits when they
+/// convert back to exactly `si` (so "30" for 30 µg), else the shortest exact representation.
+std::string Num(double si, double unit = 1.0) {
+  const double x = si / unit;
   char buf[64];
+  std::snprintf(buf, sizeof buf, "%.15g", x);
+  if (std::strtod(buf, nullptr) * unit == si || std::strtod(buf, nullptr) == x) return buf;
   auto res = std::to_chars(buf, buf + sizeof buf, x);
   return std::string(buf, res.ptr);
 }
@@ -220,19 +228,24 @@ std::string List(const std::vector<double>& v) {
   for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + Num(v[i]);
   return s + "]";
 }
-std::string L3(const Eigen::Vector3d& v, double unit) { return List({v.x() / unit, v.y() / unit, v.z() / unit}); }
+std::string L3(const Eigen::Vector3d& v, double unit) {
+  return "[" + Num(v.x(), unit) + ", " + Num(v.y(), unit) + ", " + Num(v.z(), unit) + "]";
+}
 
 void WriteTriad(std::ostringstream& o, const char* name, const TriadUnits& u, const sim::TriadErrors& e) {
   o << "  " << name << ":\n";
   o << "    " << u.bias << ": " << L3(e.bias, u.u_bias) << "\n";
-  o << "    " << u.gm << ": " << Num(e.gm_sigma / u.u_bias) << "\n";
+  o << "    " << u.gm << ": " << Num(e.gm_sigma, u.u_bias) << "\n";
   o << "    gm_tau_s: " << Num(e.gm_tau_s) << "\n";
   o << "    scale_ppm: " << L3(e.scale, kPpm) << "\n";
-  o << "    nonorth_arcsec: " << List(NonorthTo(e.nonorth, kArcsec)) << "  # xy xz yx yz zx zy\n";
-  o << "    " << u.white << ": " << Num(e.white / u.u_white) << "\n";
+  const Eigen::Matrix3d& m = e.nonorth;
+  o << "    nonorth_arcsec: [" << Num(m(0, 1), kArcsec) << ", " << Num(m(0, 2), kArcsec) << ", " << Num(m(1, 0), kArcsec)
+    << ", " << Num(m(1, 2), kArcsec) << ", " << Num(m(2, 0), kArcsec) << ", " << Num(m(2, 1), kArcsec)
+    << "]  # xy xz yx yz zx zy\n";
+  o << "    " << u.white << ": " << Num(e.white, u.u_white) << "\n";
   o << "    powerlaw_gamma: " << L3(e.powerlaw_gamma, 1.0) << "\n";
   o << "    " << u.plsig << ": " << L3(e.powerlaw_sigma, u.u_plsig) << "\n";
-  o << "    " << u.quantum << ": " << Num(e.quantum / u.u_quantum) << "\n";
+  o << "    " << u.quantum << ": " << Num(e.quantum, u.u_quantum) << "\n";
   o << "    " << u.vib << ": " << L3(e.vibration, u.u_vib) << "\n";
 }
 
@@ -251,31 +264,33 @@ std::string ScenarioToYaml(const sim::Scenario& s) {
   o << "  vibration_ground_scale: " << Num(s.imu.vibration_ground_scale) << "\n";
   WriteTriad(o, "gyro", kGyroUnits, s.imu.gyro);
   o << "    dither_hz: " << List(s.imu.dither_hz) << "\n";
-  o << "    dither_amplitude_deg_s: " << Num(s.imu.dither_amplitude / kDegPerSec) << "\n";
+  o << "    dither_amplitude_deg_s: " << Num(s.imu.dither_amplitude, kDegPerSec) << "\n";
   WriteTriad(o, "accel", kAccelUnits, s.imu.accel);
-  o << "site:\n  lat_deg: " << Num(p.site_lat / kDeg) << "\n  lon_deg: " << Num(p.site_lon / kDeg)
+  o << "site:\n  lat_deg: " << Num(p.site_lat, kDeg) << "\n  lon_deg: " << Num(p.site_lon, kDeg)
     << "\n  ground_h_m: " << Num(p.ground_h_m) << "\n";
   o << "airport:\n  east_m: " << Num(p.airport_east_m) << "\n  north_m: " << Num(p.airport_north_m)
-    << "\n  runway_heading_deg: " << Num(p.runway_heading / kDeg) << "\n";
+    << "\n  runway_heading_deg: " << Num(p.runway_heading, kDeg) << "\n";
   o << "static:\n  duration_s: " << Num(p.static_s) << "\n  engines_on: " << (p.static_engines_on ? "true" : "false")
     << "\n  final_s: " << Num(p.final_static_s) << "\n";
   o << "takeoff:\n  taxi_speed_mps: " << Num(p.taxi_speed_mps) << "\n  taxi_s: " << Num(p.taxi_s)
     << "\n  rotate_speed_mps: " << Num(p.rotate_speed_mps) << "\n  climb_speed_mps: " << Num(p.climb_speed_mps)
     << "\n  climb_rate_mps: " << Num(p.climb_rate_mps) << "\n";
-  o << "aircraft:\n  type: \"Partenavia P68C\"\n  angle_of_attack_deg: " << Num(p.angle_of_attack / kDeg) << "\n";
-  o << "turns:\n  max_bank_deg: " << Num(p.max_bank / kDeg) << "\n  roll_in_s: " << Num(p.roll_in_s)
+  o << "aircraft:\n  type: \"Partenavia P68C\"\n  angle_of_attack_deg: " << Num(p.angle_of_attack, kDeg) << "\n";
+  o << "turns:\n  max_bank_deg: " << Num(p.max_bank, kDeg) << "\n  roll_in_s: " << Num(p.roll_in_s)
     << "\n  figure_eights: " << p.figure_eights << "\n";
   std::vector<double> order(p.strip_order.begin(), p.strip_order.end());
-  o << "strips:\n  heading_deg: " << Num(p.strip_heading / kDeg) << "\n  height_agl_m: " << Num(p.strip_height_agl_m)
+  o << "strips:\n  heading_deg: " << Num(p.strip_heading, kDeg) << "\n  height_agl_m: " << Num(p.strip_height_agl_m)
     << "\n  speed_mps: " << Num(p.strip_speed_mps) << "\n  spacing_m: " << Num(p.strip_spacing_m)
     << "\n  line_lengths_m: " << List(p.line_lengths_m) << "\n  order: " << List(order)
     << "\n  run_in_m: " << Num(p.run_in_m) << "\n";
   o << "descent:\n  rate_mps: " << Num(p.descent_rate_mps) << "\n  approach_speed_mps: " << Num(p.approach_speed_mps)
     << "\n";
   const sim::GnssScenario& g = s.gnss;
-  o << "gnss:\n  base:\n    lat_deg: " << Num(g.base_lat / kDeg) << "\n    lon_deg: " << Num(g.base_lon / kDeg)
-    << "\n    h_m: " << Num(g.base_h_m) << "\n  nav_file: \"" << g.nav_file << "\"\n  rate_hz: " << Num(g.rate_hz)
-    << "\n  elevation_mask_deg: " << Num(g.elevation_mask / kDeg) << "\n  code_noise_m: " << Num(g.code_noise_m)
+  o << "gnss:\n  base:\n    lat_deg: " << Num(g.base_lat, kDeg) << "\n    lon_deg: " << Num(g.base_lon, kDeg)
+    << "\n    h_m: " << Num(g.base_h_m) << "\n  nav_file: \""
+    << (g.nav_file.empty() ? std::string() : std::filesystem::absolute(g.nav_file).lexically_normal().string())
+    << "\"  # absolute: the resolved file may live elsewhere\n  rate_hz: " << Num(g.rate_hz)
+    << "\n  elevation_mask_deg: " << Num(g.elevation_mask, kDeg) << "\n  code_noise_m: " << Num(g.code_noise_m)
     << "\n  phase_noise_m: " << Num(g.phase_noise_m) << "\n  lever_arm_m: " << L3(g.l_ba_b, 1.0) << "  # IMU -> antenna, body RFU\n";
   const sim::CameraScenario& c = s.camera;
   o << "camera:\n  photo_scale: " << Num(c.photo_scale) << "\n  focal_length_m: " << Num(c.focal_length_m)
