@@ -68,9 +68,10 @@ enum class StepStatus {
 /// sculling, l-frame rotation over the step, Coriolis and gravity at the extrapolated
 /// mid-point), then curvilinear position (trapezoid in velocity, radii at the mid latitude),
 /// then attitude (two-sample coning in b, Earth + transport rotation of l at the mid-point).
-/// Accuracy: second order in dt per step; on smooth aircraft motion at 100 Hz, mechanizing
-/// exact increments stays within mm over an hour (tests: ins/mechanization_test.cpp).
-/// Cost: about 0.3 µs per step (bench/ins_bench.cpp).
+/// Accuracy: mechanizing exact increments of the simulated 57-min default flight at 64 Hz
+/// closes to 6.8 mm horizontally, 2 mm vertically, 0.0005" (src/sim/flight_test.cpp); 1 h
+/// static: 0 drift (src/ins/mechanization_test.cpp). Cost: 0.33 µs per step
+/// (bench/ins_bench.cpp).
 class Mechanizer {
  public:
   explicit Mechanizer(const NavState& initial, const MechanizerOptions& options = {});
