@@ -18,6 +18,7 @@ struct Opts {
   int gps_week = -1;
   double aid_height = 0.0;
   bool aid = false;
+  bool allow_gaps = false;
 };
 }  // namespace
 
@@ -31,6 +32,8 @@ DGPOS_COMMAND("mechanize", "Free-inertial strapdown mechanization of an IMU file
   sub.add_option("--gps-week", o->gps_week, "GPS week of the IMU tags (default: from --init-from, else required for kfgins)");
   sub.add_option("--aid-height", o->aid_height, "Hold the vertical channel at this height [m] (default: free-inertial)")
       ->each([o](const std::string&) { o->aid = true; });
+  sub.add_flag("--allow-gaps", o->allow_gaps,
+               "Continue over gaps up to 1 s (the lost increments are lost motion); default: refuse");
   sub.add_option("--out", o->out, "Output trajectory CSV")->required();
   return dgpos::cli::Runner([o]() {
     using namespace dgpos;
@@ -65,6 +68,19 @@ DGPOS_COMMAND("mechanize", "Free-inertial strapdown mechanization of an IMU file
     if (!imu_r) throw DataError(imu_r.error());
     const ImuSeries& imu = imu_r.value();
     if (imu.size() < 2) throw DataError(o->imu, 0, "", "fewer than 2 IMU samples");
+    {
+      std::vector<GpsTime> tags;
+      tags.reserve(imu.size());
+      for (const auto& x : imu.samples) tags.push_back(x.t);
+      const auto gaps = FindGaps(tags, 1.0 / imu.nominal_rate_hz, 1.5);
+      for (const auto& g : gaps) {
+        const std::string what = "gap of " + std::to_string(SecondsBetween(g.to, g.from)) + " s after GPS sow " +
+                                 std::to_string(g.from.Sow()) + " (nominal interval " +
+                                 std::to_string(1.0 / imu.nominal_rate_hz) + " s)";
+        if (!o->allow_gaps) throw DataError(o->imu, 0, "t", what + "; increments are missing (use --allow-gaps to go on)");
+        spdlog::warn("{}: {}", o->imu, what);
+      }
+    }
     if (!o->init_from.empty()) {
       auto r = InterpolateTrajectory(ref, imu.samples.front().t);
       if (!r) throw DataError(r.error());

@@ -16,6 +16,20 @@ cmp "$D/n1/truth.csv" "$D/n2/truth.csv"
 # The resolved scenario reproduces the run.
 "$DGPOS" simulate "$D/n1/scenario.yaml" --out "$D/n3" -q
 cmp "$D/n1/imu.txt" "$D/n3/imu.txt"
+# --init at rest on the 20-min static part (first 72000 samples of the ideal 100-Hz file).
+head -n 72000 "$D/imu.txt" > "$D/static.txt"
+"$DGPOS" mechanize --imu "$D/static.txt" --gps-week 1590 --init 50.83706394451,6.40321807331,150,0,0,0 --out "$D/S.csv" -q
+tail -n 1 "$D/S.csv" | awk -F, '{ d = ($3 - 50.83706394451) * 111000; e = ($4 - 6.40321807331) * 70000;
+  if (d < -0.01 || d > 0.01 || e < -0.01 || e > 0.01) { print "static drift", d, e; exit 1 } }'
+# A gap in the IMU file: exit 2 naming the file, no output under the final name.
+awk 'NR != 5000' "$D/static.txt" > "$D/gap.txt"
+set +e
+"$DGPOS" mechanize --imu "$D/gap.txt" --gps-week 1590 --init 50.8,6.4,150,0,0,0 --out "$D/G.csv" -q 2> "$D/gap.err"
+rc=$?
+set -e
+[ "$rc" = 2 ] || { echo "gap: expected exit 2, got $rc"; exit 1; }
+grep -q "gap.txt" "$D/gap.err" || { echo "gap error does not name the file"; cat "$D/gap.err"; exit 1; }
+[ ! -e "$D/G.csv" ] && [ ! -e "$D/G.csv.partial" ] || { echo "partial output left"; exit 1; }
 # Bad input: unknown key -> exit 2 naming the key, nothing written under the final name.
 set +e
 "$DGPOS" simulate --set strips.headng_deg=10 --out "$D/bad" -q 2> "$D/err.txt"
