@@ -20,21 +20,11 @@ const dgpos::sim::FlightSimulation& Flight() {
   return sim;
 }
 
-dgpos::ins::NavState Initial(const dgpos::TrajectoryRecord& r) {
-  dgpos::ins::NavState s;
-  s.t = r.t;
-  s.lat = r.lat_rad;
-  s.lon = r.lon_rad;
-  s.h = r.h_m;
-  s.v_eb_l = r.v_eb_l;
-  s.C_l_b = r.C_l_b;
-  return s;
-}
 
 void BM_Mechanize(benchmark::State& st) {
   const auto& sim = Flight();
   for (auto _ : st) {
-    dgpos::ins::Mechanizer m(Initial(sim.truth.records[0]));
+    dgpos::ins::Mechanizer m(dgpos::ins::NavStateFromRecord(sim.truth.records[0]));
     for (const auto& s : sim.imu_ideal.samples) m.Step(s);
     benchmark::DoNotOptimize(m.state().lat);
   }

@@ -29,14 +29,7 @@ BENCHMARK(BM_SimulateIdealMission)->Unit(benchmark::kMillisecond)->Iterations(3)
 void BM_MechanizeFlight(benchmark::State& st) {
   static const auto sim = dgpos::sim::SimulateFlight(dgpos::sim::DefaultScenario());
   for (auto _ : st) {
-    dgpos::ins::NavState s0;
-    const auto& r = sim.truth.records[0];
-    s0.t = r.t;
-    s0.lat = r.lat_rad;
-    s0.lon = r.lon_rad;
-    s0.h = r.h_m;
-    s0.C_l_b = r.C_l_b;
-    dgpos::ins::Mechanizer m(s0);
+    dgpos::ins::Mechanizer m(dgpos::ins::NavStateFromRecord(sim.truth.records[0]));
     for (const auto& x : sim.imu.samples) m.Step(x);
     benchmark::DoNotOptimize(m.state().lat);
   }

@@ -84,12 +84,7 @@ DGPOS_COMMAND("mechanize", "Free-inertial strapdown mechanization of an IMU file
     if (!o->init_from.empty()) {
       auto r = InterpolateTrajectory(ref, imu.samples.front().t);
       if (!r) throw DataError(r.error());
-      const TrajectoryRecord& t0 = r.value();
-      s0.lat = t0.lat_rad;
-      s0.lon = t0.lon_rad;
-      s0.h = t0.h_m;
-      s0.v_eb_l = t0.v_eb_l;
-      s0.C_l_b = t0.C_l_b;
+      s0 = ins::NavStateFromRecord(r.value());
     }
     s0.t = imu.samples.front().t;
     ins::MechanizerOptions mo;
@@ -100,16 +95,7 @@ DGPOS_COMMAND("mechanize", "Free-inertial strapdown mechanization of an IMU file
     out.reference_point = "IMU centre";
     out.comments.push_back("dgpos mechanize: free-inertial from " + o->imu);
     out.records.reserve(imu.size());
-    auto push = [&](const ins::NavState& s) {
-      TrajectoryRecord r;
-      r.t = s.t;
-      r.lat_rad = s.lat;
-      r.lon_rad = s.lon;
-      r.h_m = s.h;
-      r.v_eb_l = s.v_eb_l;
-      r.C_l_b = s.C_l_b;
-      out.records.push_back(r);
-    };
+    auto push = [&](const ins::NavState& s) { out.records.push_back(ins::RecordFromNavState(s)); };
     push(s0);
     ins::Mechanizer m(s0, mo);
     ProgressBar bar("mechanize", !cli::Globals().quiet);

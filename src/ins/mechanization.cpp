@@ -170,6 +170,28 @@ void Mechanizer::CorrectPosition(const Eigen::Vector3d& d_enu_m) {
 
 void Mechanizer::CorrectAttitude(const Eigen::Vector3d& rot_l) { state_.C_l_b = ExpSO3(rot_l) * state_.C_l_b; }
 
+NavState NavStateFromRecord(const TrajectoryRecord& r) {
+  NavState s;
+  s.t = r.t;
+  s.lat = r.lat_rad;
+  s.lon = r.lon_rad;
+  s.h = r.h_m;
+  s.v_eb_l = r.v_eb_l;
+  s.C_l_b = r.C_l_b;
+  return s;
+}
+
+TrajectoryRecord RecordFromNavState(const NavState& s) {
+  TrajectoryRecord r;
+  r.t = s.t;
+  r.lat_rad = s.lat;
+  r.lon_rad = s.lon;
+  r.h_m = s.h;
+  r.v_eb_l = s.v_eb_l;
+  r.C_l_b = s.C_l_b;
+  return r;
+}
+
 std::vector<NavState> MechanizeSeries(const NavState& initial, const ImuSeries& imu, const MechanizerOptions& options,
                                       long* failed_index) {
   if (failed_index) *failed_index = -1;

@@ -8,19 +8,34 @@
 namespace dgpos::sim {
 namespace {
 
-TEST(FineAlignment, NavigationGradeTwentyMinutesStatic) {
-  Scenario sc = DefaultScenario();  // navigation grade, 64 Hz, engines off, 20 min static
-  const FlightSimulation plan = PlanFlight(sc);
-  const int64_t step = static_cast<int64_t>(std::llround(1e9 / sc.imu_rate_hz));
-  const size_t n = static_cast<size_t>((plan.static_end - plan.static_start) / step);
+/// The static window of a scenario: its truth and the erroneous IMU data.
+struct StaticData {
+  FlightSimulation plan;
   Trajectory truth;
+  ImuSeries imu;
+  ins::AlignmentOptions opt;  ///< with the true site position
+};
+StaticData SimulateStatic(const Scenario& sc) {
+  StaticData d;
+  d.plan = PlanFlight(sc);
+  const int64_t step = static_cast<int64_t>(std::llround(1e9 / sc.imu_rate_hz));
+  const size_t n = static_cast<size_t>((d.plan.static_end - d.plan.static_start) / step);
   ImuSeries ideal;
-  GenerateImu(plan.controls, sc, 0.0, step, n, &truth, &ideal);
-  const ImuSeries imu = ApplyImuErrors(ideal, sc.imu, sc.seed, plan.vibration);
-  ins::AlignmentOptions o;
-  o.lat = truth.records[0].lat_rad;
-  o.lon = truth.records[0].lon_rad;
-  o.h = truth.records[0].h_m;
+  GenerateImu(d.plan.controls, sc, 0.0, step, n, &d.truth, &ideal);
+  d.imu = ApplyImuErrors(ideal, sc.imu, sc.seed, d.plan.vibration);
+  d.opt.lat = d.truth.records[0].lat_rad;
+  d.opt.lon = d.truth.records[0].lon_rad;
+  d.opt.h = d.truth.records[0].h_m;
+  return d;
+}
+
+TEST(FineAlignment, NavigationGradeTwentyMinutesStatic) {
+  const Scenario sc = DefaultScenario();  // navigation grade, 64 Hz, engines off, 20 min static
+  const StaticData d = SimulateStatic(sc);
+  const FlightSimulation& plan = d.plan;
+  const Trajectory& truth = d.truth;
+  const ImuSeries& imu = d.imu;
+  ins::AlignmentOptions o = d.opt;
   o.gyro_bias_sd = 0.005 * kDegPerHour;  // the grade's specification
   o.accel_bias_sd = 30.0 * kMicroG;
   auto r = ins::Align(imu, plan.static_start, plan.static_end, o);
@@ -49,19 +64,10 @@ TEST(FineAlignment, TacticalGradeIsRefused) {
   Scenario sc = DefaultScenario();
   sc.imu = *GradeModel("tactical");
   sc.imu_rate_hz = 100.0;
-  const FlightSimulation plan = PlanFlight(sc);
-  const int64_t step = 10'000'000;
-  const size_t n = static_cast<size_t>((plan.static_end - plan.static_start) / step);
-  Trajectory truth;
-  ImuSeries ideal;
-  GenerateImu(plan.controls, sc, 0.0, step, n, &truth, &ideal);
-  const ImuSeries imu = ApplyImuErrors(ideal, sc.imu, sc.seed, plan.vibration);
-  ins::AlignmentOptions o;
-  o.lat = truth.records[0].lat_rad;
-  o.lon = truth.records[0].lon_rad;
-  o.h = truth.records[0].h_m;
+  const StaticData d = SimulateStatic(sc);
+  ins::AlignmentOptions o = d.opt;
   o.gyro_bias_sd = 1.0 * kDegPerHour;
-  auto r = ins::Align(imu, plan.static_start, plan.static_end, o);
+  auto r = ins::Align(d.imu, d.plan.static_start, d.plan.static_end, o);
   ASSERT_TRUE(r.ok());
   EXPECT_FALSE(r.value().heading_valid);
   EXPECT_NE(r.value().message.find("too noisy"), std::string::npos);

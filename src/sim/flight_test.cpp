@@ -13,16 +13,6 @@
 namespace dgpos::sim {
 namespace {
 
-ins::NavState FromRecord(const TrajectoryRecord& r) {
-  ins::NavState s;
-  s.t = r.t;
-  s.lat = r.lat_rad;
-  s.lon = r.lon_rad;
-  s.h = r.h_m;
-  s.v_eb_l = r.v_eb_l;
-  s.C_l_b = r.C_l_b;
-  return s;
-}
 
 // issue 3: simulate(ideal) -> mechanize closes on the default flight within a few mm and 0.01".
 TEST(SimulateFlight, IdealDefaultFlightClosesThroughMechanization) {
@@ -34,7 +24,7 @@ TEST(SimulateFlight, IdealDefaultFlightClosesThroughMechanization) {
   EXPECT_GT(minutes, 45.0);
   EXPECT_LT(minutes, 62.0);
   ASSERT_EQ(sim.strips.size(), 8u);
-  ins::Mechanizer m(FromRecord(sim.truth.records[0]));
+  ins::Mechanizer m(ins::NavStateFromRecord(sim.truth.records[0]));
   double max_pos = 0.0, max_att = 0.0, max_vel = 0.0;
   double max_h = 0.0;
   for (size_t i = 0; i < sim.imu_ideal.size(); ++i) {

@@ -12,6 +12,7 @@
 
 #include "dgpos/core/imu.hpp"
 #include "dgpos/core/time.hpp"
+#include "dgpos/core/trajectory.hpp"
 
 namespace dgpos::ins {
 
@@ -120,6 +121,10 @@ class Mechanizer {
   double g_lat0_ = 0.0, g_h0_ = 0.0;
   Eigen::Vector3d g0_ = Eigen::Vector3d::Zero(), dg_dh_ = Eigen::Vector3d::Zero(), dg_dlat_ = Eigen::Vector3d::Zero();
 };
+
+/// NavState of a trajectory record (sd dropped) and back (no sd).
+NavState NavStateFromRecord(const TrajectoryRecord& r);
+TrajectoryRecord RecordFromNavState(const NavState& s);
 
 /// Convenience: mechanize a whole series from `initial` (whose t must be before the first
 /// sample, or equal to it, in which case the first sample only sets the time). Returns one
