@@ -49,3 +49,56 @@ TEST(SimulateFlight, IdealDefaultFlightClosesThroughMechanization) {
 
 }  // namespace
 }  // namespace dgpos::sim
+
+namespace dgpos::sim {
+namespace {
+
+Scenario ShortFlight() {
+  Scenario sc = DefaultScenario();
+  sc.imu = *GradeModel("ideal");
+  sc.plan.static_s = 30.0;
+  sc.plan.figure_eights = 0;
+  sc.plan.strip_order = {4};
+  return sc;
+}
+
+// A delay of exactly k samples is the ideal series shifted by k samples (docs/simulator.md "Delay").
+TEST(SimulateFlight, OutputDelayShiftsTheIncrements) {
+  Scenario sc = ShortFlight();
+  sc.imu.delay_s = 2.0 / sc.imu_rate_hz;
+  const FlightSimulation sim = SimulateFlight(sc);
+  ASSERT_EQ(sim.imu.size(), sim.imu_ideal.size());
+  double worst = 0.0;
+  for (size_t i = 2; i < sim.imu.size(); ++i) {
+    worst = std::max(worst, (sim.imu.samples[i].dtheta_b - sim.imu_ideal.samples[i - 2].dtheta_b).norm());
+    worst = std::max(worst, 1e-3 * (sim.imu.samples[i].dv_b - sim.imu_ideal.samples[i - 2].dv_b).norm());
+    EXPECT_EQ(sim.imu.samples[i].t, sim.imu_ideal.samples[i].t);
+  }
+  EXPECT_LT(worst, 1e-12);
+}
+
+// Strips fly where planned: straight, level, at the planned height, heading and line offset.
+TEST(SimulateFlight, StripsAreStraightLevelAndOnTheirLines) {
+  const Scenario sc = DefaultScenario();
+  Scenario ideal = sc;
+  ideal.imu = *GradeModel("ideal");
+  const FlightSimulation sim = SimulateFlight(ideal);
+  const double h_strip = sc.plan.ground_h_m + sc.plan.strip_height_agl_m;
+  for (const StripWindow& w : sim.strips) {
+    auto a = InterpolateTrajectory(sim.truth, w.start), b = InterpolateTrajectory(sim.truth, w.end);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_NEAR(a.value().h_m, h_strip, 0.5);
+    EXPECT_NEAR(b.value().h_m, h_strip, 0.5);
+    EXPECT_NEAR(std::abs(RollPitchHeadingFromC_l_b(a.value().C_l_b).roll), 0.0, 1e-9);
+    const Eigen::Vector3d d = geodesy::EnuOffset({sc.plan.site_lat, sc.plan.site_lon, h_strip},
+                                                 {a.value().lat_rad, a.value().lon_rad, h_strip});
+    const double cross = d.x() * std::cos(sc.plan.strip_heading) - d.y() * std::sin(sc.plan.strip_heading);
+    const double planned = (w.line - 2.0) * sc.plan.strip_spacing_m;
+    EXPECT_NEAR(cross, planned, 10.0) << "line " << w.line;
+    const double len = SecondsBetween(w.end, w.start) * sc.plan.strip_speed_mps;
+    EXPECT_NEAR(len, sc.plan.line_lengths_m[static_cast<size_t>(w.line)], 1.0);
+  }
+}
+
+}  // namespace
+}  // namespace dgpos::sim
