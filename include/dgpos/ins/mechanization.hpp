@@ -12,6 +12,7 @@
 
 #include "dgpos/core/imu.hpp"
 #include "dgpos/core/time.hpp"
+#include "dgpos/core/trajectory.hpp"
 
 namespace dgpos::ins {
 
@@ -68,9 +69,10 @@ enum class StepStatus {
 /// sculling, l-frame rotation over the step, Coriolis and gravity at the extrapolated
 /// mid-point), then curvilinear position (trapezoid in velocity, radii at the mid latitude),
 /// then attitude (two-sample coning in b, Earth + transport rotation of l at the mid-point).
-/// Accuracy: second order in dt per step; on smooth aircraft motion at 100 Hz, mechanizing
-/// exact increments stays within mm over an hour (tests: ins/mechanization_test.cpp).
-/// Cost: about 0.3 µs per step (bench/ins_bench.cpp).
+/// Accuracy: mechanizing exact increments of the simulated 57-min default flight at 64 Hz
+/// closes to 6.8 mm horizontally, 2 mm vertically, 0.0005" (src/sim/flight_test.cpp); 1 h
+/// static: 0 drift (src/ins/mechanization_test.cpp). Cost: 0.33 µs per step
+/// (bench/ins_bench.cpp).
 class Mechanizer {
  public:
   explicit Mechanizer(const NavState& initial, const MechanizerOptions& options = {});
@@ -113,9 +115,16 @@ class Mechanizer {
   Eigen::Vector3d prev_v_eb_l_ = Eigen::Vector3d::Zero();  ///< velocity one step back (extrapolation)
   double prev_lat_ = 0.0, prev_h_ = 0.0;
   bool have_prev_state_ = false;
-  // Height-aiding loop state.
-  double aid_dv_ = 0.0;
+  // Gravity linearisation (see Gravity()).
+  Eigen::Vector3d Gravity(double lat, double h);
+  bool have_gravity_ = false;
+  double g_lat0_ = 0.0, g_h0_ = 0.0;
+  Eigen::Vector3d g0_ = Eigen::Vector3d::Zero(), dg_dh_ = Eigen::Vector3d::Zero(), dg_dlat_ = Eigen::Vector3d::Zero();
 };
+
+/// NavState of a trajectory record (sd dropped) and back (no sd).
+NavState NavStateFromRecord(const TrajectoryRecord& r);
+TrajectoryRecord RecordFromNavState(const NavState& s);
 
 /// Convenience: mechanize a whole series from `initial` (whose t must be before the first
 /// sample, or equal to it, in which case the first sample only sets the time). Returns one
