@@ -21,7 +21,9 @@ struct InsErrorParams {
   double accel_bias_mps2 = 0;      ///< accelerometer bias [m/s²]
   double accel_vrw = 0;            ///< velocity random walk [m/s/sqrt(s)]
   double correlation_time_s = 3600.0;   ///< Gauss–Markov correlation time of the biases
-  double initial_attitude_sigma_rad = 0;  ///< initial tilt sigma (heading: 3×) [rad]
+  double initial_attitude_sigma_rad = 0;  ///< initial attitude sigma, all three axes [rad]
+  double initial_position_sigma_m = 0;    ///< Table 5.1 "Position" (used when absolute)
+  double initial_velocity_sigma_mps = 0;  ///< Table 5.1 "Velocity" (Doppler)
 };
 /// Table 5.1 parameters of a grade (kNone: all zero).
 InsErrorParams TableFiveOneParams(ImuGrade g);
@@ -36,12 +38,18 @@ struct AdopOptions {
   double code_sigma_m = 0.6;         ///< Table 5.1
   double phase_sigma_m = 0.003;      ///< Table 5.1
   double wavelength_m = 0.19029367;  ///< L1
+  /// true (default): the INS position error carries Table 5.1's initial position sigma
+  /// (0.4 m / 0.6 m from the float DD solution); false: coordinate differences whose error
+  /// starts at 0 (δ = Δx − Δx⁰ of eq. 5.9 with a perfectly known start).
+  bool absolute_ins_position = true;
+  /// Eq. 5.12's scalar-weighted baseline (thesis) or the least-squares one.
+  bool thesis_weighting = true;
   bool Validate(std::string* why) const;
 };
 
 struct AdopEpoch {
   int epoch = 0;               ///< 1..K
-  double t_s = 0.0;            ///< (epoch−1)·dt
+  double t_s = 0.0;            ///< epoch·dt: time since the INS was initialised
   double adop_gps = 0.0;       ///< GPS only, eq. 5.5 with 5.6 accumulated over epochs
   double adop = 0.0;           ///< with the configured IMU (== adop_gps for kNone)
   double adop_closed_form = 0.0;   ///< eq. 5.7 (GPS) / 5.18 (INS), single epoch form
@@ -52,12 +60,18 @@ struct AdopEpoch {
 /// Satellite line-of-sight unit vectors (ECEF-free, local ENU) of the two geometries.
 std::vector<Eigen::Vector3d> AdopGeometry(int num_sats, bool good_geometry);
 
-/// Float DD ambiguity covariance [cycles²] of one epoch from the assembled model
-/// (eq. 5.9-5.14): unknowns = 3 coordinates + n ambiguities, observations = DD code and
-/// phase (D-correlated), plus, when `q_delta_m2` > 0, a direct coordinate observation with
-/// variance q_δ on each axis. Numeric inverse; used to check the closed forms.
+/// Float DD ambiguity covariance [cycles²] of one epoch assembled as a matrix (eq. 5.14):
+/// Q_â = λ⁻² Dᵀ [σφ² I + A Q_b Aᵀ] D, with the baseline covariance Q_b of code + INS
+/// coordinates (variance `q_delta_m2` per axis, 0 = no INS): eq. 5.12's scalar-weighted
+/// mean when `thesis_weighting`, else the least-squares (q_p N + q_δ I)⁻¹. Its numeric
+/// determinant checks the closed forms (eq. 5.7, 5.17/5.18).
 Eigen::MatrixXd AssembledAmbiguityCovariance(const std::vector<Eigen::Vector3d>& los_l, double code_sigma_m,
-                                             double phase_sigma_m, double wavelength_m, double q_delta_m2);
+                                             double phase_sigma_m, double wavelength_m, double q_delta_m2,
+                                             bool thesis_weighting = true);
+
+/// Eq. 5.17/5.18: |Q_â| with an INS coordinate observation of variance `q_delta_m2` [m²].
+double AdopClosedFormIns(const std::vector<Eigen::Vector3d>& los_l, double code_sigma_m, double phase_sigma_m,
+                         double wavelength_m, double q_delta_m2);
 
 /// Eq. 5.7: |Q_â| = m (σφ²/λ²)^(m−1) (1 + σp²/σφ²)^3 for m satellites, one epoch.
 double AdopClosedFormGps(int num_sats, double code_sigma_m, double phase_sigma_m, double wavelength_m);
