@@ -6,6 +6,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include <Eigen/Cholesky>
+
 #include "dgpos/geodesy/wgs84.hpp"
 #include "dgpos/gnss/rtk.hpp"
 #include "dgpos/gnss/spp.hpp"
@@ -71,6 +73,39 @@ TEST(GeonetRtk, KinematicFixRateAndAccuracy) {
     RecordProperty("fixed", nfix);
     RecordProperty("rms_h_mm", static_cast<int>(rms_h * 1000));
     RecordProperty("rms_u_mm", static_cast<int>(rms_u * 1000));
+  }
+}
+
+TEST(GeonetDdModel, JacobianByCentralDifferencesAndCovarianceStructure) {
+  Data d;
+  if (!Load(&d)) GTEST_SKIP() << "../shared/data absent";
+  const gnss::DdEpoch dd = gnss::DdEpoch::Build(d.rover.epochs[10], d.base.epochs[10], d.nav, kBase, gnss::DdOptions{});
+  ASSERT_GE(dd.sats().size(), 5u);
+  const auto L = dd.Linearize(kRover);
+  ASSERT_EQ(L.rows.size(), static_cast<size_t>(L.residual_m.size()));
+  for (int ax = 0; ax < 3; ++ax) {
+    Eigen::Vector3d h = Eigen::Vector3d::Zero();
+    h(ax) = 1.0;
+    const auto Lp = dd.Linearize(kRover + h), Lm = dd.Linearize(kRover - h);
+    // residual = obs − model, so ∂residual/∂r = −H.
+    const Eigen::VectorXd num = -(Lp.residual_m - Lm.residual_m) / 2.0;
+    // H is the geometric part; the troposphere height gradient (~3e-4 m/m) is neglected.
+    EXPECT_LT((num - L.H_r_e.col(ax)).cwiseAbs().maxCoeff(), 1e-3);
+  }
+  // R = D R_sd Dᵀ: symmetric positive definite, equal off-diagonals inside a block (the
+  // reference satellite's SD variance), zero between blocks.
+  EXPECT_LT((L.R - L.R.transpose()).cwiseAbs().maxCoeff(), 1e-18);
+  EXPECT_GT(L.R.llt().info() == Eigen::Success, 0);
+  EXPECT_EQ(L.rows[0].is_phase, true);
+  EXPECT_NEAR(L.R(0, 1), L.R(1, 0), 0.0);
+  EXPECT_GT(L.R(0, 1), 0.0);
+  const int last = static_cast<int>(L.rows.size()) - 1;
+  EXPECT_EQ(L.R(0, last), 0.0);  // phase L1 vs code L2
+  // At the reference coordinates the DD phase residuals are integers (cycles) within 3 cm.
+  for (size_t k = 0; k < L.rows.size(); ++k) {
+    if (!L.rows[k].is_phase) continue;
+    const double c = L.residual_m(k) / gnss::Wavelength(L.rows[k].freq);
+    EXPECT_LT(std::abs(c - std::round(c)) * gnss::Wavelength(L.rows[k].freq), 0.03);
   }
 }
 

@@ -75,7 +75,9 @@ struct DdLinearization {
   /// Observed minus computed DD [m]. Phase rows: λφ_DD − ρ_DD (the ambiguity term
   /// λ(N_sd,s − N_sd,r) is the caller's: subtract it with its state estimate).
   Eigen::VectorXd residual_m;
-  Eigen::MatrixXd H_r_e;   ///< ∂(computed DD)/∂ r_rover_e: rows × 3 [m/m]
+  /// ∂(computed DD)/∂ r_rover_e: rows × 3 [m/m], geometric part (the troposphere height
+  /// gradient, < 5e-4 m/m, is left out).
+  Eigen::MatrixXd H_r_e;
   Eigen::MatrixXd R;       ///< DD covariance D R_sd Dᵀ [m²] (block per observable type)
   std::vector<DdRow> rows;
 };
