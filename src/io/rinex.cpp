@@ -80,7 +80,8 @@ class Parser {
     return SatId{static_cast<System>(c), static_cast<int>(prn)};
   }
   GpsTime Epoch(long long y, long long mo, long long d, long long h, long long mi, double s, const char* field) const {
-    if (y < 100) y += y < 80 ? 2000 : 1900;
+    if (y >= 0 && y < 100) y += y < 80 ? 2000 : 1900;
+    if (y < 1980 || y > 2200) Fail(field, "year out of range 1980..2200");
     if (mo < 1 || mo > 12 || d < 1 || d > 31 || h < 0 || h > 23 || mi < 0 || mi > 59 || s < 0 || s >= 61)
       Fail(field, "invalid date/time");
     CalendarTime c;
@@ -416,7 +417,6 @@ gnss::NavData ParseNav(std::string_view text, const std::string& name) {
       for (int i = 0; i < 4; ++i) o[k][i] = p.Double(Col(l, c0 + 19 * i, 19), "broadcast orbit", true);
     }
     if (p.unterminated()) p.Fail("broadcast orbit", "last line not terminated (truncated file?)");
-    (void)rec_line;
     if (rsys == 'R') {
       gnss::GlonassEphemeris g;
       g.sat = sat;
@@ -430,6 +430,8 @@ gnss::NavData ParseNav(std::string_view text, const std::string& name) {
         g.v_e(i) = o[i][1] * 1e3;
         g.a_e(i) = o[i][2] * 1e3;
       }
+      if (std::abs(o[0][3]) > 1e6 || std::abs(o[1][3]) > 1e6)
+        throw DataError(name, rec_line, "broadcast orbit", "implausible GLONASS health or frequency number");
       g.health = static_cast<int>(o[0][3]);
       g.freq_num = static_cast<int>(o[1][3]);
       nav.glo.push_back(g);
@@ -464,7 +466,7 @@ gnss::NavData ParseNav(std::string_view text, const std::string& name) {
     e.tgd_s = o[5][2];
     e.iodc = o[5][3];
     e.fit_interval_h = (rsys == 'G' && o[6][1] > 0) ? o[6][1] : 4.0;
-    if (e.sqrt_a < 1000.0 || toe_sow < 0 || toe_sow > 604800.0 || week < 0)
+    if (e.sqrt_a < 1000.0 || toe_sow < 0 || toe_sow > 604800.0 || week < 0 || week > 9999)
       throw DataError(name, rec_line, "broadcast orbit", "implausible sqrt(A), toe or week");
     if (rsys == 'C') {  // BDT -> GPST
       week += 1356;
