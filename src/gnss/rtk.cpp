@@ -68,7 +68,6 @@ void RtkFilter::AddOrResetAmbiguity(const AmbKey& k, double value_cyc) {
   P_.row(idx).setZero();
   P_.col(idx).setZero();
   P_(idx, idx) = opt_.amb_init_sigma_cyc * opt_.amb_init_sigma_cyc;
-  held_.erase(k);
 }
 
 void RtkFilter::Predict(double dt) {
@@ -146,7 +145,6 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
   for (int i = static_cast<int>(amb_.size()) - 1; i >= 0; --i) {
     const auto it = amb_last_seen_.find(amb_[i]);
     if (it == amb_last_seen_.end() || std::abs(SecondsBetween(rover.t, it->second)) > opt_.slip.max_gap_s) {
-      held_.erase(amb_[i]);
       RemoveState(6 + i);
     }
   }
@@ -232,43 +230,57 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
     if (sat.elevation_rad < opt_.dd.elevation_mask_rad) continue;
     dd_pairs.push_back({StateIndex(r.amb_sat), StateIndex(r.amb_ref)});
   }
-  const int nd = static_cast<int>(dd_pairs.size());
-  if (nd >= opt_.min_fix_dd) {
-    const int n = static_cast<int>(x_.size());
-    Eigen::MatrixXd T = Eigen::MatrixXd::Zero(nd, n);
-    for (int k = 0; k < nd; ++k) {
-      T(k, dd_pairs[k].first) = 1.0;
-      T(k, dd_pairs[k].second) = -1.0;
-    }
-    const Eigen::VectorXd a = T * x_;
-    const Eigen::MatrixXd Qa = T * P_ * T.transpose();
-    auto lr = Lambda(a, 0.5 * (Qa + Qa.transpose()), 2);
-    if (lr.ok()) {
-      res.ratio = RatioTestValue(lr.value());
-      if (res.ratio >= opt_.ratio_threshold) {
-        const Eigen::VectorXd& z = lr.value().candidates[0];
-        const Eigen::MatrixXd Pxa = P_ * T.transpose();
-        const Eigen::LDLT<Eigen::MatrixXd> Ql(Qa);
-        const Eigen::VectorXd xf = x_ - Pxa * Ql.solve(a - z);
-        const Eigen::MatrixXd Pf = P_ - Pxa * Ql.solve(Pxa.transpose());
-        res.r_e = xf.head<3>();
-        res.v_e = xf.segment<3>(3);
-        res.cov_r_e = Pf.block<3, 3>(0, 0);
-        res.quality = 1;
-        if (opt_.fix_and_hold) {
-          // Hold: the fixed DDs as pseudo-measurements of the SD states.
-          const Eigen::MatrixXd Rh = opt_.hold_sigma_cyc * opt_.hold_sigma_cyc * Eigen::MatrixXd::Identity(nd, nd);
-          const Eigen::MatrixXd PHt = P_ * T.transpose();
-          const Eigen::MatrixXd S = T * PHt + Rh;
-          const Eigen::MatrixXd K = S.ldlt().solve(PHt.transpose()).transpose();
-          x_ += K * (z - a);
-          P_ = (Eigen::MatrixXd::Identity(n, n) - K * T) * P_;
-          P_ = 0.5 * (P_ + P_.transpose());
-        }
-      }
+  if (static_cast<int>(dd_pairs.size()) >= opt_.min_fix_dd) {
+    const AmbiguityFix fix = FixDdAmbiguities(x_, P_, dd_pairs, opt_.ratio_threshold);
+    res.ratio = fix.ratio;
+    if (fix.fixed) {
+      res.r_e = fix.x_fixed.head<3>();
+      res.v_e = fix.x_fixed.segment<3>(3);
+      res.cov_r_e = fix.P_fixed.block<3, 3>(0, 0);
+      res.quality = 1;
+      if (opt_.fix_and_hold) HoldDdAmbiguities(fix, opt_.hold_sigma_cyc, &x_, &P_);
     }
   }
   return res;
+}
+
+AmbiguityFix FixDdAmbiguities(const Eigen::VectorXd& x, const Eigen::MatrixXd& P,
+                              const std::vector<std::pair<int, int>>& dd_pairs, double ratio_threshold) {
+  AmbiguityFix f;
+  const int nd = static_cast<int>(dd_pairs.size());
+  const int n = static_cast<int>(x.size());
+  if (nd == 0) return f;
+  f.T = Eigen::MatrixXd::Zero(nd, n);
+  for (int k = 0; k < nd; ++k) {
+    f.T(k, dd_pairs[k].first) = 1.0;
+    f.T(k, dd_pairs[k].second) = -1.0;
+  }
+  const Eigen::VectorXd a = f.T * x;
+  Eigen::MatrixXd Qa = f.T * P * f.T.transpose();
+  Qa = 0.5 * (Qa + Qa.transpose());
+  auto lr = Lambda(a, Qa, 2);
+  if (!lr.ok()) return f;
+  f.ratio = RatioTestValue(lr.value());
+  f.z = lr.value().candidates[0];
+  if (f.ratio < ratio_threshold) return f;
+  const Eigen::MatrixXd PTt = P * f.T.transpose();
+  const Eigen::LDLT<Eigen::MatrixXd> Ql(Qa);
+  f.x_fixed = x - PTt * Ql.solve(a - f.z);
+  f.P_fixed = P - PTt * Ql.solve(PTt.transpose());
+  f.fixed = true;
+  return f;
+}
+
+void HoldDdAmbiguities(const AmbiguityFix& fix, double sigma_cyc, Eigen::VectorXd* x, Eigen::MatrixXd* P) {
+  const int nd = static_cast<int>(fix.T.rows());
+  const int n = static_cast<int>(x->size());
+  const Eigen::MatrixXd Rh = sigma_cyc * sigma_cyc * Eigen::MatrixXd::Identity(nd, nd);
+  const Eigen::MatrixXd PHt = *P * fix.T.transpose();
+  const Eigen::MatrixXd S = fix.T * PHt + Rh;
+  const Eigen::MatrixXd K = S.ldlt().solve(PHt.transpose()).transpose();
+  *x += K * (fix.z - fix.T * *x);
+  *P = (Eigen::MatrixXd::Identity(n, n) - K * fix.T) * *P;
+  *P = 0.5 * (*P + P->transpose());
 }
 
 namespace {

@@ -38,6 +38,26 @@ struct RtkOptions {
   bool Validate(std::string* why) const;
 };
 
+/// Integer resolution of DD ambiguities carried as SD states of any filter (reusable by the
+/// tightly coupled INS/GNSS filter): a = T x with one row per DD (+1 at the satellite's SD
+/// state, −1 at the reference's), LAMBDA on (a, T P Tᵀ), ratio test, and the state and
+/// covariance conditioned on the best integer vector z:
+///   x_fix = x − P Tᵀ Q_a⁻¹ (a − z),  P_fix = P − P Tᵀ Q_a⁻¹ T P.
+struct AmbiguityFix {
+  bool fixed = false;        ///< ratio >= threshold
+  double ratio = 0.0;        ///< sqnorm2 / sqnorm1
+  Eigen::VectorXd z;         ///< best integer DD vector [cycles]
+  Eigen::MatrixXd T;         ///< DD operator on the state (nd × n)
+  Eigen::VectorXd x_fixed;   ///< conditioned state (valid when fixed)
+  Eigen::MatrixXd P_fixed;   ///< conditioned covariance (valid when fixed)
+};
+/// `dd_pairs`: (state index of the satellite's SD ambiguity, of the reference's) per DD.
+AmbiguityFix FixDdAmbiguities(const Eigen::VectorXd& x, const Eigen::MatrixXd& P,
+                              const std::vector<std::pair<int, int>>& dd_pairs, double ratio_threshold);
+
+/// Apply fixed DDs as pseudo-measurements T x = z with sigma `sigma_cyc` (fix-and-hold).
+void HoldDdAmbiguities(const AmbiguityFix& fix, double sigma_cyc, Eigen::VectorXd* x, Eigen::MatrixXd* P);
+
 /// One solution epoch (rover antenna phase centre).
 struct RtkEpochResult {
   GpsTime t;
@@ -73,7 +93,6 @@ class RtkFilter {
   bool initialised_ = false;
   GpsTime t_prev_;
   SlipDetector rover_slip_, base_slip_;
-  std::map<AmbKey, double> held_;   ///< fixed SD ambiguities (relative to the hold reference)
 };
 
 /// Whole-file processing: pair rover and base epochs by time tag, run forward, backward or
