@@ -69,7 +69,7 @@ std::vector<double> Convolve(const std::vector<double>& x, const std::vector<dou
   const size_t n = x.size() + h.size() - 1;
   const size_t m = std::min(x.size(), h.size());
   std::vector<double> y(n, 0.0);
-  if (m <= 48) {  // direct: cheaper than two FFTs of the whole record for short filters
+  if (m <= 48) {  // direct: cheaper than FFTs for short filters
     const std::vector<double>& a = x.size() >= h.size() ? x : h;
     const std::vector<double>& b = x.size() >= h.size() ? h : x;
     for (size_t k = 0; k < b.size(); ++k) {
@@ -79,15 +79,53 @@ std::vector<double> Convolve(const std::vector<double>& x, const std::vector<dou
     }
     return y;
   }
-  const size_t N = NiceFftSize(n);
-  std::vector<double> xa(N, 0.0), ha(N, 0.0);
-  std::copy(x.begin(), x.end(), xa.begin());
-  std::copy(h.begin(), h.end(), ha.begin());
-  std::vector<std::complex<double>> X = Rfft(xa);
-  const std::vector<std::complex<double>> H = Rfft(ha);
-  for (size_t k = 0; k < X.size(); ++k) X[k] *= H[k];
-  std::vector<double> full = Irfft(X, N);
-  std::copy_n(full.begin(), n, y.begin());
+  // Overlap-add with blocks of N = power of two >= 8 M (cache-resident FFTs, plans made once).
+  const std::vector<double>& a = x.size() >= h.size() ? x : h;
+  const std::vector<double>& b = x.size() >= h.size() ? h : x;
+  const size_t M = b.size();
+  size_t N = 1024;
+  while (N < 8 * M) N *= 2;
+  if (N >= 2 * n) N = NiceFftSize(n);  // short record: one transform
+  const size_t chunk = N - M + 1;
+  const size_t nb = N / 2 + 1;
+  double* buf = fftw_alloc_real(N);
+  fftw_complex* spec = fftw_alloc_complex(nb);
+  fftw_complex* H = fftw_alloc_complex(nb);
+  fftw_plan fwd, inv;
+  {
+    std::lock_guard<std::mutex> lock(PlanMutex());
+    fwd = fftw_plan_dft_r2c_1d(static_cast<int>(N), buf, spec, FFTW_ESTIMATE);
+    inv = fftw_plan_dft_c2r_1d(static_cast<int>(N), spec, buf, FFTW_ESTIMATE);
+  }
+  std::fill_n(buf, N, 0.0);
+  std::copy(b.begin(), b.end(), buf);
+  fftw_execute(fwd);
+  std::copy_n(&spec[0][0], 2 * nb, &H[0][0]);
+  const double scale = 1.0 / static_cast<double>(N);
+  for (size_t s = 0; s < a.size(); s += chunk) {
+    const size_t len = std::min(chunk, a.size() - s);
+    std::fill_n(buf, N, 0.0);
+    std::copy_n(a.begin() + s, len, buf);
+    fftw_execute(fwd);
+    for (size_t k = 0; k < nb; ++k) {
+      const double re = spec[k][0] * H[k][0] - spec[k][1] * H[k][1];
+      const double im = spec[k][0] * H[k][1] + spec[k][1] * H[k][0];
+      spec[k][0] = re * scale;
+      spec[k][1] = im * scale;
+    }
+    fftw_execute(inv);
+    const size_t out = std::min(N, n - s);
+    double* ys = y.data() + s;
+    for (size_t i = 0; i < out; ++i) ys[i] += buf[i];
+  }
+  {
+    std::lock_guard<std::mutex> lock(PlanMutex());
+    fftw_destroy_plan(fwd);
+    fftw_destroy_plan(inv);
+  }
+  fftw_free(buf);
+  fftw_free(spec);
+  fftw_free(H);
   return y;
 }
 

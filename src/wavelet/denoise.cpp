@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 
 namespace dgpos::wavelet {
@@ -25,6 +27,37 @@ double Sure(const std::vector<double>& x, double t) {
   return s;
 }
 
+namespace {
+// Exact ascending sort of non-negative doubles: LSD radix sort on the IEEE bit patterns
+// (monotone for x >= 0), 11-bit digits (cache-resident counts); faster than std::sort for
+// the 2^19-long bands.
+void SortNonNegative(std::vector<double>* v) {
+  const size_t n = v->size();
+  if (n < 4096) {
+    std::sort(v->begin(), v->end());
+    return;
+  }
+  std::vector<uint64_t> a(n), b(n);
+  std::memcpy(a.data(), v->data(), n * sizeof(double));
+  std::vector<size_t> count(1 << 11);
+  for (int pass = 0; pass < 6; ++pass) {
+    const int shift = 11 * pass;
+    std::fill(count.begin(), count.end(), 0);
+    for (uint64_t k : a) ++count[(k >> shift) & 0x7FF];
+    if (count[(a[0] >> shift) & 0x7FF] == n) continue;  // digit constant: nothing to do
+    size_t sum = 0;
+    for (size_t& c : count) {
+      const size_t t = c;
+      c = sum;
+      sum += t;
+    }
+    for (uint64_t k : a) b[count[(k >> shift) & 0x7FF]++] = k;
+    a.swap(b);
+  }
+  std::memcpy(v->data(), a.data(), n * sizeof(double));
+}
+}  // namespace
+
 double UniversalThreshold(size_t n) { return n > 1 ? std::sqrt(2.0 * std::log(static_cast<double>(n))) : 0.0; }
 
 double SureThreshold(const std::vector<double>& x) {
@@ -33,7 +66,7 @@ double SureThreshold(const std::vector<double>& x) {
   const double lam = UniversalThreshold(n);
   std::vector<double> a(n);
   for (size_t i = 0; i < n; ++i) a[i] = std::abs(x[i]);
-  std::sort(a.begin(), a.end());
+  SortNonNegative(&a);
   // SURE(t) = n - 2 c(t) + S(c) + (n - c) t^2 with c = #{a <= t}, S(c) = sum of the c smallest a^2.
   size_t c = 0;
   double S = 0;

@@ -13,8 +13,9 @@ std::vector<std::complex<double>> Rfft(const std::vector<double>& x);
 std::vector<double> Irfft(const std::vector<std::complex<double>>& X, size_t n);
 /// Smallest m >= n of the form 2^a 3^b 5^c (fast FFTW sizes).
 size_t NiceFftSize(size_t n);
-/// Full linear convolution (length x.size() + h.size() - 1), direct for short filters and
-/// by FFT otherwise (rounding error ~1e-15 relative to sum |h| max |x|).
+/// Full linear convolution (length x.size() + h.size() - 1): direct for filters of <= 48
+/// taps, else FFT overlap-add with blocks of a power of two >= 8 taps (rounding error
+/// ~1e-15 relative to sum |h| max |x|).
 std::vector<double> Convolve(const std::vector<double>& x, const std::vector<double>& h);
 
 }  // namespace dgpos::signal
