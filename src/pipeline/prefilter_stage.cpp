@@ -275,10 +275,13 @@ PrefilterResult RunPrefilter(const ImuSeries& in, const PrefilterOptions& opt, c
         }
       }
       if (s == longest) {
-        const int nper = static_cast<int>(std::min<size_t>(opt.spectrum_nperseg, len));
-        std::vector<double> xr(x), yr(y);
+        // Spectra of the interior: the end transients of the filter (3 x taps each side, the
+        // odd-reflection anchoring of the first and last sample) are left out of both.
+        const size_t edge = std::min(len / 4, 3 * std::max<size_t>(rep.taps.size(), rep.iir.a.size()));
+        std::vector<double> xr(x.begin() + edge, x.end() - edge), yr(y.begin() + edge, y.end() - edge);
         if (!rates)
-          for (size_t i = 0; i < len; ++i) xr[i] /= dt_nom, yr[i] /= dt_nom;
+          for (size_t i = 0; i < xr.size(); ++i) xr[i] /= dt_nom, yr[i] /= dt_nom;
+        const int nper = static_cast<int>(std::min<size_t>(opt.spectrum_nperseg, xr.size()));
         if (nper >= 16) {
           cr.psd_before = signal::WelchPsd(xr, fs, nper);
           cr.psd_after = signal::WelchPsd(yr, fs, nper);

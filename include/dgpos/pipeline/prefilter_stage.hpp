@@ -74,8 +74,10 @@ struct PrefilterOptions {
 /// What the stage did to one channel.
 struct ChannelReport {
   std::string name;               ///< gx gy gz (dtheta_b RFU) ax ay az (dv_b RFU)
-  signal::Spectrum psd_before;    ///< Welch PSD of the rate [unit^2 s^-2 / Hz] before
-  signal::Spectrum psd_after;     ///< and after (same segments)
+  /// Welch PSD of the rate [unit^2 s^-2 / Hz] before and after, of the longest segment
+  /// without its first and last 3 x taps samples (the filter's end transients).
+  signal::Spectrum psd_before;
+  signal::Spectrum psd_after;
   std::vector<double> window_t_s; ///< noise windows: centre [s from the first sample]
   std::vector<wavelet::NoiseModel> window_models;
   wavelet::NoiseModel model;      ///< model used for de-noising (longest segment)
