@@ -17,14 +17,8 @@ namespace dgpos::signal {
 namespace {
 
 using testing::GoldenPath;
+using testing::MaxAbsDiff;
 using testing::ReadGolden;
-
-double MaxAbsDiff(const std::vector<double>& a, const std::vector<double>& b) {
-  EXPECT_EQ(a.size(), b.size());
-  double m = 0;
-  for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) m = std::max(m, std::abs(a[i] - b[i]));
-  return m;
-}
 
 class Filtering : public ::testing::Test {
  protected:

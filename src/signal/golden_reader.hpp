@@ -1,6 +1,10 @@
 #pragma once
-// Test helper: reads golden files of blocks "@name" + one value per line
+// Test helpers: MaxAbsDiff, and reading golden files of blocks "@name" + one value per line
 // (scripts/oracles/signal_*.py, wavelet_*.py). Header-only, used by *_test.cpp only.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <string>
@@ -22,6 +26,14 @@ inline std::map<std::string, std::vector<double>> ReadGolden(const std::string& 
     }
   }
   return blocks;
+}
+
+/// Largest |a_i - b_i|; records a failure when the lengths differ.
+inline double MaxAbsDiff(const std::vector<double>& a, const std::vector<double>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double m = 0;
+  for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) m = std::max(m, std::abs(a[i] - b[i]));
+  return m;
 }
 
 inline std::string GoldenPath(const std::string& rel) { return std::string(DGPOS_SOURCE_DIR) + "/data/golden/" + rel; }

@@ -18,14 +18,8 @@ namespace dgpos::wavelet {
 namespace {
 
 using testing::GoldenPath;
+using testing::MaxAbsDiff;
 using testing::ReadGolden;
-
-double MaxAbsDiff(const std::vector<double>& a, const std::vector<double>& b) {
-  EXPECT_EQ(a.size(), b.size());
-  double m = 0;
-  for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) m = std::max(m, std::abs(a[i] - b[i]));
-  return m;
-}
 
 TEST(Daubechies, EqualsPywtTo1e12ForDb1ToDb20) {
   auto g = ReadGolden(GoldenPath("wavelet/daubechies.txt"));
@@ -131,7 +125,9 @@ TEST(Sure, EqualsBruteForceMinimisation) {
     EXPECT_GE(Sure(x, lam), best - 1e-12);
     for (double v : x) {
       const double a = std::abs(v);
-      if (a <= lam && a < t) EXPECT_GT(Sure(x, a), best) << trial;
+      if (a <= lam && a < t) {
+        EXPECT_GT(Sure(x, a), best) << trial;
+      }
     }
     EXPECT_LE(t, lam);
   }
