@@ -1,0 +1,86 @@
+// dgpos calibrate: boresight and camera delay from a reference EO (thesis 6.3, docs/photo.md §4).
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+
+#include "command.hpp"
+#include "dgpos/core/units.hpp"
+#include "dgpos/io/photo_io.hpp"
+#include "dgpos/io/trajectory_io.hpp"
+
+namespace {
+struct Opts {
+  std::string traj, events, camera, reference, crs, out;
+  std::vector<std::string> set;
+  double scan_min_ms = -100, scan_max_ms = 100, scan_step_ms = 5, central = 0.8, outlier_sigmas = 3.0;
+  bool no_delay = false;
+};
+}  // namespace
+
+DGPOS_COMMAND("calibrate", "Boresight (eq. 6.1) and camera delay (scan, Fig. 6.5) from a reference EO; lever-arm check",
+              [](CLI::App& sub) {
+  auto o = std::make_shared<Opts>();
+  sub.add_option("--traj", o->traj, "Trajectory CSV (IMU centre)")->required();
+  sub.add_option("--events", o->events, "Camera events CSV")->required();
+  sub.add_option("--camera", o->camera, "camera.yaml (lever arm used by the lever-arm check)")->required();
+  sub.add_option("--reference", o->reference, "Reference EO CSV of the calibration block (bundle adjustment)")->required();
+  sub.add_option("--crs", o->crs, "Mapping frame of the reference (default: the reference file's '# crs:' line)");
+  sub.add_option("--set", o->set, "Override a camera.yaml key");
+  sub.add_option("--scan-min-ms", o->scan_min_ms, "Delay scan start [ms] (default -100)");
+  sub.add_option("--scan-max-ms", o->scan_max_ms, "Delay scan end [ms] (default 100)");
+  sub.add_option("--scan-step-ms", o->scan_step_ms, "Delay scan step [ms] (default 5)");
+  sub.add_option("--central-fraction", o->central, "Use images in this central fraction of the block (default 0.8)");
+  sub.add_option("--outlier-sigmas", o->outlier_sigmas, "Reject images beyond this many robust sigmas (default 3)");
+  sub.add_flag("--no-delay", o->no_delay, "Boresight only, at the camera.yaml delay_s");
+  sub.add_option("--out", o->out, "calib.json")->required();
+  return dgpos::cli::Runner([o]() {
+    using namespace dgpos;
+    photo::DelayOptions d;
+    d.min_s = o->scan_min_ms * 1e-3, d.max_s = o->scan_max_ms * 1e-3, d.step_s = o->scan_step_ms * 1e-3;
+    d.tolerance_s = std::min(1e-5, 0.5 * d.step_s);
+    d.boresight.central_fraction = o->central;
+    d.boresight.outlier_sigmas = o->outlier_sigmas;
+    std::string why;
+    if (!d.Validate(&why)) return cli::UsageError("calibrate", why);
+    auto traj = io::ReadTrajectoryCsv(o->traj).value();
+    auto events = io::ReadEvents(o->events).value();
+    photo::Camera cam = io::ReadCamera(o->camera, o->set).value();
+    std::string crs;
+    auto ref_eo = io::ReadEoCsvComplete(o->reference, o->crs, &crs).value();
+    auto ref = photo::MatchReference(events, ref_eo);
+    if (!ref.ok()) {
+      Error e = ref.error();
+      e.file = o->reference;
+      throw DataError(e);
+    }
+    io::CalibrationReport rep;
+    rep.camera_in = cam;
+    rep.crs = crs;
+    if (o->no_delay) {
+      auto b = photo::CalibrateBoresight(traj, ref.value(), cam.delay_s, d.boresight);
+      if (!b.ok()) throw DataError(b.error());
+      rep.delay.delay_s = cam.delay_s;
+      rep.delay.boresight = b.value();
+    } else {
+      auto r = photo::CalibrateDelay(traj, ref.value(), d);
+      if (!r.ok()) throw DataError(r.error());
+      rep.delay = r.value();
+    }
+    photo::Camera cal = cam;
+    cal.delay_s = rep.delay.delay_s;
+    cal.boresight = rep.delay.boresight.boresight;
+    rep.lever_arm = photo::CheckLeverArm(traj, ref.value(), cal).value();
+    io::WriteCalibJson(o->out, rep).value();
+    const auto& b = rep.delay.boresight;
+    std::printf("delay_s        %.6f  (sigma %.6f)\n", rep.delay.delay_s, rep.delay.sigma_s);
+    std::printf("boresight_deg  %.6f %.6f %.6f  (std %.2f %.2f %.2f arcsec per image; mean %.2f %.2f %.2f arcsec)\n",
+                b.boresight.omega / kDeg, b.boresight.phi / kDeg, b.boresight.kappa / kDeg, b.std_rad.x() / kArcsec,
+                b.std_rad.y() / kArcsec, b.std_rad.z() / kArcsec, b.sigma_mean_rad.x() / kArcsec,
+                b.sigma_mean_rad.y() / kArcsec, b.sigma_mean_rad.z() / kArcsec);
+    std::printf("images         %d central, %d used, %d rejected\n", b.n_central, b.n_used, b.n_rejected);
+    std::printf("lever-arm residual (body x, y, z) mean %.3f %.3f %.3f m, std %.3f %.3f %.3f m\n",
+                rep.lever_arm.mean_b_m.x(), rep.lever_arm.mean_b_m.y(), rep.lever_arm.mean_b_m.z(),
+                rep.lever_arm.std_b_m.x(), rep.lever_arm.std_b_m.y(), rep.lever_arm.std_b_m.z());
+    return 0;
+  });
+});

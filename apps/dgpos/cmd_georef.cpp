@@ -1,0 +1,123 @@
+// dgpos georef: direct georeferencing of image points (eq. 2.1, thesis 7.3, docs/photo.md §5).
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "command.hpp"
+#include "dgpos/geodesy/wgs84.hpp"
+#include "dgpos/io/photo_io.hpp"
+
+namespace {
+struct Opts {
+  std::string eo, camera, points, dem, crs, checkpoints, out;
+  std::vector<std::string> set;
+  double height = std::nan("");
+  double image_sigma_um = 5.0;
+  bool intersect = false;
+};
+
+void PrintStats(const dgpos::photo::CheckPointStats& s) {
+  std::printf("check points: %d\n", s.n);
+  std::printf("%-8s %10s %10s %10s\n", "[m]", "East", "North", "Height");
+  const char* names[] = {"Mean", "STD", "RMS", "MaxDev"};
+  const Eigen::Vector3d* v[] = {&s.mean, &s.std, &s.rms, &s.max_dev};
+  for (int k = 0; k < 4; ++k) std::printf("%-8s %10.3f %10.3f %10.3f\n", names[k], v[k]->x(), v[k]->y(), v[k]->z());
+}
+}  // namespace
+
+DGPOS_COMMAND("georef", "Direct georeferencing: single ray onto a height or DEM, or multi-ray intersection; check-point stats",
+              [](CLI::App& sub) {
+  auto o = std::make_shared<Opts>();
+  sub.add_option("--eo", o->eo, "EO CSV (from 'dgpos eo')")->required();
+  sub.add_option("--camera", o->camera, "camera.yaml (interior orientation, distortion)")->required();
+  sub.add_option("--image-points", o->points, "Image points CSV photo_id,point_id,x_mm,y_mm")->required();
+  auto* h = sub.add_option("--height", o->height, "Single rays onto this ellipsoidal height [m]");
+  auto* d = sub.add_option("--dem", o->dem, "Single rays onto an XYZ-grid DEM (mapping-frame E N H)");
+  auto* x = sub.add_flag("--intersect", o->intersect, "Multi-ray forward intersection (points in >= 2 images)");
+  h->excludes(d)->excludes(x);
+  d->excludes(x);
+  sub.add_option("--crs", o->crs, "Mapping frame (default: the EO file's '# crs:' line)");
+  sub.add_option("--checkpoints", o->checkpoints, "Check points CSV: print mean/STD/RMS/MaxDev per E, N, H");
+  sub.add_option("--image-sigma-um", o->image_sigma_um, "A-priori image coordinate sigma [um] (default 5)");
+  sub.add_option("--set", o->set, "Override a camera.yaml key");
+  sub.add_option("--out", o->out, "Georeferenced points CSV")->required();
+  return dgpos::cli::Runner([o]() {
+    using namespace dgpos;
+    const int modes = (!std::isnan(o->height)) + (!o->dem.empty()) + (o->intersect ? 1 : 0);
+    if (modes != 1) return cli::UsageError("georef", "give exactly one of --height, --dem, --intersect");
+    photo::IntersectOptions iopt;
+    iopt.image_sigma_m = o->image_sigma_um * 1e-6;
+    std::string why;
+    if (!iopt.Validate(&why)) return cli::UsageError("georef", "--image-sigma-um: " + why);
+    const photo::Camera cam = io::ReadCamera(o->camera, o->set).value();
+    std::string crs;
+    const auto eos = io::ReadEoCsvComplete(o->eo, o->crs, &crs).value();
+    const photo::MappingFrame frame = photo::MappingFrame::FromDefinition(crs).value();
+    const auto meas = io::ReadImagePoints(o->points).value();
+    std::vector<photo::GroundPoint> out;
+    if (o->intersect) {
+      auto sum = photo::IntersectImagePoints(eos, cam, meas, iopt);
+      out = std::move(sum.points);
+      if (!sum.unknown_photos.empty())
+        spdlog::warn("georef: {} photo_ids in {} have no EO (first: {})", sum.unknown_photos.size(), o->points,
+                     sum.unknown_photos.front());
+      if (!sum.single_image_points.empty())
+        spdlog::warn("georef: {} points seen in < 2 images not intersected", sum.single_image_points.size());
+      if (!sum.failed_points.empty())
+        spdlog::warn("georef: {} points failed to intersect (first: {})", sum.failed_points.size(), sum.failed_points.front());
+    } else {
+      photo::DemGrid dem;
+      if (!o->dem.empty()) dem = io::ReadXyzDem(o->dem).value();
+      std::map<std::string, const photo::ExteriorOrientation*> by_id;
+      for (const auto& e : eos) by_id[e.photo_id] = &e;
+      int failed = 0, unknown = 0;
+      for (const auto& m : meas) {
+        auto it = by_id.find(m.photo_id);
+        if (it == by_id.end()) {
+          ++unknown;
+          continue;
+        }
+        Eigen::Vector3d r;
+        const bool ok = o->dem.empty() ? photo::GeoreferenceSingleRay(*it->second, cam, m.xy_m, o->height, &r)
+                                       : photo::GeoreferenceSingleRayDem(*it->second, cam, m.xy_m, dem, frame,
+                                                                         it->second->h_m - 1000.0, &r);
+        if (!ok) {
+          ++failed;
+          continue;
+        }
+        photo::GroundPoint g;
+        g.point_id = m.point_id;
+        g.r_e = r;
+        const geodesy::Geodetic gg = geodesy::GeodeticFromEcef(r);
+        g.lat_rad = gg.lat, g.lon_rad = gg.lon, g.h_m = gg.h;
+        g.images = {m.photo_id};
+        out.push_back(std::move(g));
+      }
+      if (unknown) spdlog::warn("georef: {} measurements of photos without EO ignored", unknown);
+      if (failed) spdlog::warn("georef: {} rays did not reach the surface (outside the DEM or above the horizon)", failed);
+    }
+    for (auto& g : out) {
+      const auto p = frame.Forward(g.lat_rad, g.lon_rad);
+      g.easting_m = p.easting, g.northing_m = p.northing;
+    }
+    io::WriteGroundPointsCsv(o->out, out, crs).value();
+    spdlog::info("georef: {} points -> {}", out.size(), o->out);
+    if (!o->checkpoints.empty()) {
+      const auto cps = io::ReadControlPoints(o->checkpoints, &frame).value();
+      std::map<std::string, const photo::ControlPoint*> by_id;
+      for (const auto& c : cps)
+        if (c.is_check) by_id[c.point_id] = &c;
+      std::vector<Eigen::Vector3d> comp, ref;
+      for (const auto& g : out) {
+        auto it = by_id.find(g.point_id);
+        if (it == by_id.end()) continue;
+        comp.push_back(g.r_e);
+        ref.push_back(geodesy::EcefFromGeodetic({it->second->lat_rad, it->second->lon_rad, it->second->h_m}));
+      }
+      PrintStats(photo::CheckPointStatistics(comp, ref));
+    }
+    return 0;
+  });
+});
