@@ -39,15 +39,21 @@ bool RayToHeight(const Eigen::Vector3d& r_c, const Eigen::Vector3d& d, double h_
   if (!(down > 1e-6)) return false;
   if (!(*s > 0.0)) *s = (h_c - H) / down;
   if (!(*s > 0.0)) return false;
+  // Newton: quadratic convergence from the plane start (error ~ rho^2 / 2R, a few cm), so
+  // normally one evaluation of the geodetic height.
   for (int it = 0; it < 10; ++it) {
     const Eigen::Vector3d p = r_c + *s * d;
     const geodesy::Geodetic g = geodesy::GeodeticFromEcef(p);
+    const double f = g.h - H;
+    if (std::abs(f) < 1e-8) return *s > 0.0;
     const Eigen::Vector3d up(std::cos(g.lat) * std::cos(g.lon), std::cos(g.lat) * std::sin(g.lon), std::sin(g.lat));
     const double rate = d.dot(up);  // dh/ds
     if (!(rate < -1e-9)) return false;
-    const double ds = (g.h - H) / rate;
+    const double ds = f / rate;
     *s -= ds;
-    if (std::abs(ds) < 1e-7) return *s > 0.0;
+    // In the quadratic regime the next error is ~ ds^2 / R: below 2e-8 m for |ds| < 0.3 m,
+    // so no further evaluation is needed.
+    if (std::abs(ds) < 0.3) return *s > 0.0;
   }
   return false;
 }
