@@ -227,6 +227,27 @@ TEST(ExteriorOrientation, ThesisSynchronisationRuleOfThumb) {
   EXPECT_NEAR(LogSO3(a[0].C_e_c.transpose() * b[0].C_e_c).norm() / kArcsec, 36.0, 0.05);
 }
 
+TEST(ExteriorOrientation, SdPropagatesRollPitchHeadingToOmegaPhiKappa) {
+  // Level flight heading north, nadir camera: image x = north, so roll (about north) maps to
+  // phi (about grid y = north), pitch (about east) to omega, heading to kappa.
+  FlightSpec fs;
+  fs.osc_amp = 0.0;
+  fs.lon0 = 6.46 * kDeg;  // on the central meridian: no convergence
+  Trajectory tr = MakeFlight(fs);
+  Eigen::Matrix<double, 9, 1> sd;
+  sd << 0.02, 0.03, 0.04, 0, 0, 0, 10 * kArcsec, 20 * kArcsec, 30 * kArcsec;
+  for (auto& r : tr.records) r.sd = sd;
+  std::vector<CameraEvent> ev{{"p", tr.records[6000].t}};
+  const auto eo = ComputeExteriorOrientation(tr, ev, Camera{}, MissionFrame()).value();
+  ASSERT_TRUE(eo[0].sd.has_value());
+  const auto& s = *eo[0].sd;
+  EXPECT_NEAR(s(0), 0.02, 1e-12);
+  EXPECT_NEAR(s(2), 0.04, 1e-12);
+  EXPECT_NEAR(s(3) / kArcsec, 20.0, 0.01);  // omega <- pitch
+  EXPECT_NEAR(s(4) / kArcsec, 10.0, 0.01);  // phi <- roll
+  EXPECT_NEAR(s(5) / kArcsec, 30.0, 0.01);  // kappa <- heading
+}
+
 TEST(ExteriorOrientation, OutsideTrajectoryIsAnErrorNamingThePhoto) {
   const Trajectory tr = MakeFlight(FlightSpec{});
   std::vector<CameraEvent> ev{{"IMG_9", tr.records.back().t + 1}};
