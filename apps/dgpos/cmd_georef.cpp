@@ -69,7 +69,14 @@ DGPOS_COMMAND("georef", "Direct georeferencing: single ray onto a height or DEM,
         spdlog::warn("georef: {} points failed to intersect (first: {})", sum.failed_points.size(), sum.failed_points.front());
     } else {
       photo::DemGrid dem;
-      if (!o->dem.empty()) dem = io::ReadXyzDem(o->dem).value();
+      double dem_mean = 0.0;
+      if (!o->dem.empty()) {
+        dem = io::ReadXyzDem(o->dem).value();
+        int n = 0;
+        for (double hh : dem.h)
+          if (std::isfinite(hh)) dem_mean += hh, ++n;
+        dem_mean /= std::max(n, 1);
+      }
       std::map<std::string, const photo::ExteriorOrientation*> by_id;
       for (const auto& e : eos) by_id[e.photo_id] = &e;
       int failed = 0, unknown = 0;
@@ -82,7 +89,7 @@ DGPOS_COMMAND("georef", "Direct georeferencing: single ray onto a height or DEM,
         Eigen::Vector3d r;
         const bool ok = o->dem.empty() ? photo::GeoreferenceSingleRay(*it->second, cam, m.xy_m, o->height, &r)
                                        : photo::GeoreferenceSingleRayDem(*it->second, cam, m.xy_m, dem, frame,
-                                                                         it->second->h_m - 1000.0, &r);
+                                                                         dem_mean, &r);
         if (!ok) {
           ++failed;
           continue;

@@ -159,7 +159,11 @@ photo::Camera CameraFromConfig(const Config& cfg) {
   c.distortion.p2 = cfg.GetDouble(p + "distortion.p2_per_mm", 0.0) * 1e3;
   if (!cfg.Has(p + "focal_length_mm")) cfg.Fail(p + "focal_length_mm", "required key is missing");
   std::string why;
-  if (!c.Validate(&why)) cfg.Fail(p + (why.substr(0, why.find(' '))), why);
+  if (!c.Validate(&why)) {
+    // Validate's message starts with the offending key ("boresight_deg: ...", "format_mm must ...").
+    std::string key = why.substr(0, why.find_first_of(" :/"));
+    cfg.Fail(p + key, why);
+  }
   return c;
 }
 

@@ -172,33 +172,34 @@ Result<GroundPoint> IntersectMultiRay(const std::vector<RayObservation>& obs, co
   Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
   std::vector<Eigen::Matrix<double, 2, 3>> J(obs.size());
   std::vector<Eigen::Vector2d> v(obs.size());
-  for (int it = 0; it < opts.max_iterations; ++it) {
+  Eigen::Vector3d rhs;
+  double ss = 0.0;
+  // Linearise the collinearity equations at r: J, residuals v, N = sum J^T J, rhs = sum J^T v.
+  // Returns the index of an image the point is behind, or -1.
+  auto linearise = [&]() -> int {
     N.setZero();
-    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+    rhs.setZero();
+    ss = 0.0;
     for (size_t i = 0; i < obs.size(); ++i) {
       Eigen::Vector2d xy;
-      if (!ProjectionJacobian(*obs[i].eo, cam, r, C_e_l, &xy, &J[i]))
-        return Error{"", 0, "image points", "point behind image " + obs[i].eo->photo_id};
+      if (!ProjectionJacobian(*obs[i].eo, cam, r, C_e_l, &xy, &J[i])) return static_cast<int>(i);
       v[i] = obs[i].xy_m - xy;
       N += J[i].transpose() * J[i];
       rhs += J[i].transpose() * v[i];
+      ss += v[i].squaredNorm();
     }
+    return -1;
+  };
+  auto behind = [&](int i) { return Error{"", 0, "image points", "point behind image " + obs[i].eo->photo_id}; };
+  for (int it = 0; it < opts.max_iterations; ++it) {
+    if (const int bad = linearise(); bad >= 0) return behind(bad);
     const Eigen::Vector3d dx = N.ldlt().solve(rhs);
     r += C_e_l * dx;
     gp.iterations = it + 1;
     if (dx.norm() < 1e-9) break;
   }
   // Final residuals and normal matrix at the solution.
-  N.setZero();
-  double ss = 0.0;
-  for (size_t i = 0; i < obs.size(); ++i) {
-    Eigen::Vector2d xy;
-    if (!ProjectionJacobian(*obs[i].eo, cam, r, C_e_l, &xy, &J[i]))
-      return Error{"", 0, "image points", "point behind image " + obs[i].eo->photo_id};
-    v[i] = obs[i].xy_m - xy;
-    N += J[i].transpose() * J[i];
-    ss += v[i].squaredNorm();
-  }
+  if (const int bad = linearise(); bad >= 0) return behind(bad);
   const Eigen::Matrix3d Ninv = N.inverse();
   Eigen::Matrix3d cov = opts.image_sigma_m * opts.image_sigma_m * Ninv;
   bool all_sd = opts.include_eo_sd;
