@@ -44,6 +44,9 @@ DGPOS_COMMAND("calibrate", "Boresight (eq. 6.1) and camera delay (scan, Fig. 6.5
     if (!d.Validate(&why)) return cli::UsageError("calibrate", why);
     auto traj = io::ReadTrajectoryCsv(o->traj).value();
     auto events = io::ReadEvents(o->events).value();
+    if (!traj.reference_point.empty() && traj.reference_point.find("IMU") == std::string::npos)
+      spdlog::warn("calibrate: {} refers to '{}', not the IMU centre: the lever arm in camera.yaml is taken from that point",
+                   o->traj, traj.reference_point);
     photo::Camera cam = io::ReadCamera(o->camera, o->set).value();
     std::string crs;
     auto ref_eo = io::ReadEoCsvComplete(o->reference, o->crs, &crs).value();

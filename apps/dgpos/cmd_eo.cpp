@@ -29,6 +29,9 @@ DGPOS_COMMAND("eo", "Exterior orientation of the camera at exposure events (EO C
     using namespace dgpos;
     auto traj = io::ReadTrajectoryCsv(o->traj).value();
     auto events = io::ReadEvents(o->events).value();
+    if (!traj.reference_point.empty() && traj.reference_point.find("IMU") == std::string::npos)
+      spdlog::warn("eo: {} refers to '{}', not the IMU centre: the lever arm in camera.yaml is taken from that point",
+                   o->traj, traj.reference_point);
     photo::Camera cam = io::ReadCamera(o->camera, o->set).value();
     if (!o->calib.empty()) io::ApplyCalibJson(o->calib, &cam).value();
     const std::string crs = o->crs.empty()

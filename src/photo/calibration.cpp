@@ -196,9 +196,16 @@ Result<DelayResult> CalibrateDelay(const Trajectory& traj, const std::vector<Ref
                                    const DelayOptions& opts) {
   std::string why;
   if (!opts.Validate(&why)) return Error{"", 0, "delay options", why};
-  const std::vector<int> idx = CentralImages(ref, opts.boresight.central_fraction);
+  std::vector<int> idx;
+  // Only images whose whole scan range lies inside the trajectory.
+  if (traj.records.empty()) return Error{"", 0, "trajectory", "empty trajectory"};
+  for (int i : CentralImages(ref, opts.boresight.central_fraction)) {
+    const GpsTime t = ref[i].event.t;
+    if (t + SecondsToNs(opts.min_s) >= traj.records.front().t && t + SecondsToNs(opts.max_s) <= traj.records.back().t)
+      idx.push_back(i);
+  }
   if (static_cast<int>(idx.size()) < opts.boresight.min_images)
-    return Error{"", 0, "reference", "too few central reference images for the delay scan"};
+    return Error{"", 0, "reference", "too few central reference images inside the trajectory for the delay scan"};
   DelayResult out;
   const int n = static_cast<int>(std::floor((opts.max_s - opts.min_s) / opts.step_s + 1e-9)) + 1;
   int best = -1;
