@@ -35,7 +35,7 @@ namespace {
 double GmPsd(double sd, double tau) { return tau > 0.0 ? 2.0 * sd * sd / tau : 0.0; }
 }  // namespace
 
-ContinuousModel BuildContinuousModel(const StateLayout& L, const NavState& x, const MeanSensors& s,
+ContinuousModel BuildContinuousModel(const StateLayout& L, const FilterState& x, const MeanSensors& s,
                                      const ImuErrorSpec& spec) {
   const int n = L.n;
   const int p = L.sg >= 0 ? 18 : 12;
@@ -103,12 +103,24 @@ ContinuousModel BuildContinuousModel(const StateLayout& L, const NavState& x, co
       m.Q(15 + k, 15 + k) = GmPsd(spec.accel_sf_sd, spec.sf_tau_s);
     }
   }
+  // W = G Q G^T from the blocks: C diag(q) C^T for attitude and velocity, diag for the rest.
+  m.W = MatrixXd::Zero(n, n);
+  m.W.block<3, 3>(A, A) = C * Vector3d::Constant(q[0]).asDiagonal() * C.transpose();
+  m.W.block<3, 3>(V, V) = C * Vector3d::Constant(q[1]).asDiagonal() * C.transpose();
+  for (int k = 0; k < 3; ++k) {
+    m.W(BG + k, BG + k) = q[2];
+    m.W(BA + k, BA + k) = q[3];
+    if (L.sg >= 0) {
+      m.W(L.sg + k, L.sg + k) = m.Q(12 + k, 12 + k);
+      m.W(L.sa + k, L.sa + k) = m.Q(15 + k, 15 + k);
+    }
+  }
   return m;
 }
 
 void Discretize(const ContinuousModel& m, double dt, PhiMethod method, MatrixXd* Phi, MatrixXd* Qd) {
   const int n = static_cast<int>(m.F.rows());
-  const MatrixXd GQGt = m.G * m.Q * m.G.transpose();
+  const MatrixXd GQGt = m.W.size() ? m.W : MatrixXd(m.G * m.Q.diagonal().asDiagonal() * m.G.transpose());
   if (method == PhiMethod::kVanLoan) {
     MatrixXd M = MatrixXd::Zero(2 * n, 2 * n);
     M.topLeftCorner(n, n) = -m.F * dt;
@@ -124,12 +136,12 @@ void Discretize(const ContinuousModel& m, double dt, PhiMethod method, MatrixXd*
   *Phi = MatrixXd::Identity(n, n) + Fdt + 0.5 * Fdt * Fdt;
   // Taylor series of the Van Loan integral to dt^3 (docs/fusion.md eq. 4.3).
   const MatrixXd FW = m.F * GQGt;
-  const MatrixXd A1 = FW + FW.transpose();
+  const MatrixXd F2W = m.F * FW;
   const MatrixXd FWFt = FW * m.F.transpose();
-  *Qd = GQGt * dt + A1 * (dt * dt / 2.0) + (m.F * FW + 2.0 * FWFt + (m.F * FW).transpose()) * (dt * dt * dt / 6.0);
+  *Qd = GQGt * dt + (FW + FW.transpose()) * (dt * dt / 2.0) + (F2W + 2.0 * FWFt + F2W.transpose()) * (dt * dt * dt / 6.0);
 }
 
-void ApplyCorrection(const StateLayout& L, const Eigen::VectorXd& dx, NavState* x) {
+void ApplyCorrection(const StateLayout& L, const Eigen::VectorXd& dx, FilterState* x) {
   const geodesy::Radii R = geodesy::RadiiOfCurvature(x->lat);
   x->lat -= dx(StateLayout::kPos + 1) / (R.M + x->h);
   x->lon -= dx(StateLayout::kPos + 0) / ((R.N + x->h) * std::cos(x->lat));
@@ -146,8 +158,8 @@ void ApplyCorrection(const StateLayout& L, const Eigen::VectorXd& dx, NavState* 
   if (L.toff >= 0) x->time_offset_s -= dx(L.toff);
 }
 
-NavState InjectError(const StateLayout& L, const NavState& truth, const Eigen::VectorXd& dx) {
-  NavState x = truth;
+FilterState InjectError(const StateLayout& L, const FilterState& truth, const Eigen::VectorXd& dx) {
+  FilterState x = truth;
   const geodesy::Radii R = geodesy::RadiiOfCurvature(truth.lat);
   x.lat += dx(StateLayout::kPos + 1) / (R.M + truth.h);
   x.lon += dx(StateLayout::kPos + 0) / ((R.N + truth.h) * std::cos(truth.lat));

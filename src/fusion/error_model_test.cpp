@@ -18,7 +18,7 @@ using Eigen::VectorXd;
 // Closed form: white acceleration noise of PSD q driving (p, v):
 // Phi = [1 dt; 0 1], Qd = q [dt^3/3 dt^2/2; dt^2/2 dt].
 TEST(Discretize, VanLoanDoubleIntegratorClosedForm) {
-  ContinuousModel m{MatrixXd::Zero(2, 2), MatrixXd::Zero(2, 1), MatrixXd::Identity(1, 1) * 0.3};
+  ContinuousModel m{MatrixXd::Zero(2, 2), MatrixXd::Zero(2, 1), MatrixXd::Identity(1, 1) * 0.3, MatrixXd()};
   m.F(0, 1) = 1.0;
   m.G(1, 0) = 1.0;
   const double dt = 0.7, q = 0.3;
@@ -35,15 +35,15 @@ TEST(Discretize, VanLoanDoubleIntegratorClosedForm) {
 TEST(Discretize, VanLoanGaussMarkovClosedForm) {
   const double s = 2.0, T = 5.0, dt = 1.3;
   ContinuousModel m{MatrixXd::Constant(1, 1, -1.0 / T), MatrixXd::Identity(1, 1),
-                    MatrixXd::Constant(1, 1, 2.0 * s * s / T)};
+                    MatrixXd::Constant(1, 1, 2.0 * s * s / T), MatrixXd()};
   MatrixXd Phi, Qd;
   Discretize(m, dt, PhiMethod::kVanLoan, &Phi, &Qd);
   EXPECT_NEAR(Phi(0, 0), std::exp(-dt / T), 1e-14);
   EXPECT_NEAR(Qd(0, 0), s * s * (1.0 - std::exp(-2.0 * dt / T)), 1e-13);
 }
 
-NavState MovingState() {
-  NavState x;
+FilterState MovingState() {
+  FilterState x;
   x.lat = 50.9 * kDeg;
   x.lon = 6.46 * kDeg;
   x.h = 900.0;
@@ -80,13 +80,21 @@ TEST(Discretize, Taylor2AgreesWithVanLoanAtFilterRates) {
   EXPECT_LT((Q1 - Q2).norm(), 1e-3 * Q1.norm());
 }
 
+TEST(ContinuousModel, BlockWEqualsGQGt) {
+  const StateLayout L = StateLayout::From({true, true, true});
+  const ContinuousModel m =
+      BuildContinuousModel(L, MovingState(), {Vector3d(0.1, 0, 0), Vector3d(0, 0, 9.8)}, NavSpec());
+  const MatrixXd W = m.G * m.Q * m.G.transpose();
+  EXPECT_LT((m.W - W).cwiseAbs().maxCoeff(), 1e-25 + 1e-12 * W.cwiseAbs().maxCoeff());
+}
+
 // F against the nonlinear mechanization: propagate a truth and an estimate carrying the
 // error dx0 through the same raw increments for 1 s, and compare the actual error with
 // prod(Phi) dx0. The residual is the second-order part (|phi|^2 |f| t etc.).
 TEST(ErrorModel, PhiMatchesNonlinearMechanization) {
   const StateLayout L = StateLayout::From({true, false, false});
   const ImuErrorSpec spec = NavSpec();
-  NavState truth = MovingState();
+  FilterState truth = MovingState();
   truth.b_g = Vector3d(1e-4, -2e-4, 5e-5);
   truth.b_a = Vector3d(0.01, -0.02, 0.03);
   truth.s_g = Vector3d(1e-4, 2e-4, -1e-4);
@@ -94,11 +102,12 @@ TEST(ErrorModel, PhiMatchesNonlinearMechanization) {
   VectorXd dx0(L.n);
   dx0 << 1.0, -2.0, 0.5,  0.05, -0.03, 0.02,  2e-4, -1e-4, 3e-4,  2e-5, -1e-5, 3e-5,  1e-3, 2e-3, -1e-3,
       1e-4, -2e-4, 1e-4,  2e-4, 1e-4, -1e-4;
-  NavState est = InjectError(L, truth, dx0);
+  FilterState est = InjectError(L, truth, dx0);
 
   const Vector3d w_true(0.1, -0.05, 0.2), f_true(0.5, 1.0, 9.8);
   const double dt = 0.01;
-  Strapdown mt, me;
+  ins::MechanizerOptions mo;
+  ins::Mechanizer mt(truth, mo), me(est, mo);
   MatrixXd Phi_tot = MatrixXd::Identity(L.n, L.n), Phi, Qd;
   for (int k = 1; k <= 100; ++k) {
     ImuSample raw;
@@ -108,11 +117,10 @@ TEST(ErrorModel, PhiMatchesNonlinearMechanization) {
     const ContinuousModel m = BuildContinuousModel(L, est, {w_true, f_true}, spec);
     Discretize(m, dt, PhiMethod::kTaylor2, &Phi, &Qd);
     Phi_tot = Phi * Phi_tot;
-    Vector3d dth, dv;
-    CorrectIncrements(truth, raw, dt, &dth, &dv);
-    mt.Step(raw.t, dth, dv, &truth);
-    CorrectIncrements(est, raw, dt, &dth, &dv);
-    me.Step(raw.t, dth, dv, &est);
+    ASSERT_EQ(mt.Step(CorrectIncrements(truth, raw, dt)), ins::StepStatus::kOk);
+    ASSERT_EQ(me.Step(CorrectIncrements(est, raw, dt)), ins::StepStatus::kOk);
+    static_cast<ins::NavState&>(truth) = mt.state();
+    static_cast<ins::NavState&>(est) = me.state();
   }
   const geodesy::Radii R = geodesy::RadiiOfCurvature(truth.lat);
   VectorXd actual(L.n);
@@ -136,9 +144,9 @@ TEST(ErrorModel, PhiMatchesNonlinearMechanization) {
 
 TEST(ErrorModel, CorrectionUndoesInjection) {
   const StateLayout L = StateLayout::From({true, true, true});
-  NavState truth = MovingState();
+  FilterState truth = MovingState();
   VectorXd dx = VectorXd::LinSpaced(L.n, -1.0, 1.0) * 1e-3;
-  NavState e = InjectError(L, truth, dx);
+  FilterState e = InjectError(L, truth, dx);
   ApplyCorrection(L, dx, &e);
   EXPECT_NEAR(e.lat, truth.lat, 1e-15);
   EXPECT_NEAR(e.lon, truth.lon, 1e-15);

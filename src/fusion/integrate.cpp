@@ -58,7 +58,7 @@ Matrix3d LevelledAttitude(const Vector3d& up_b, double heading) {
 
 double HeadingOf(const Matrix3d& C_l_b) { return RollPitchHeadingFromC_l_b(C_l_b).heading; }
 
-TrajectoryRecord ToRecord(const NavState& x) {
+TrajectoryRecord ToRecord(const FilterState& x) {
   TrajectoryRecord r;
   r.t = x.t;
   r.lat_rad = x.lat;
@@ -69,8 +69,8 @@ TrajectoryRecord ToRecord(const NavState& x) {
   return r;
 }
 
-NavState FromRecord(const TrajectoryRecord& r) {
-  NavState x;
+FilterState FromRecord(const TrajectoryRecord& r) {
+  FilterState x;
   x.t = r.t;
   x.lat = r.lat_rad;
   x.lon = r.lon_rad;
@@ -96,7 +96,7 @@ Eigen::Matrix<double, 9, 1> SdFromP(const MatrixXd& P, const Matrix3d& C_l_b) {
 
 struct Alignment {
   size_t start_index = 0;
-  NavState x0;
+  FilterState x0;
   GpsTime static_from, static_to;
   AlignmentReport report;
 };
@@ -194,10 +194,13 @@ Result<Alignment> Align(const ImuSeries& imu, const GnssSolution& g, const Optio
              " deg/h gives ~" + std::to_string(gc_err / kDeg) + " deg azimuth error";
     }
     al.start_index = k0;
-    NavState& x = al.x0;
+    FilterState& x = al.x0;
     x.t = imu.samples[k0].t;
     x.C_l_b = LevelledAttitude(up_b, heading0);
     x.b_g = bg0;
+    // The magnitude of the mean specific force vs normal gravity gives the accelerometer bias
+    // along the up axis (the horizontal ones are inseparable from tilt: levelling, thesis 6.4).
+    x.b_a = up_b * (f_mean.norm() - geodesy::NormalGravity_l(g.fixes.front().lat_rad, g.fixes.front().h_m).norm());
     x.l_ba_b = opt.l_ba_b;
     x.time_offset_s = opt.time_offset_s;
     // Position: the fix nearest to the start, minus the lever arm.
@@ -213,12 +216,13 @@ Result<Alignment> Align(const ImuSeries& imu, const GnssSolution& g, const Optio
     al.static_to = s1;
     al.report.note = note;
     al.report.gyro_bias_rad_s = bg0;
+    al.report.accel_bias_mps2 = x.b_a;
   } else {
     // In motion (thesis 6.4): heading from the GNSS track, pitch from the climb angle, roll 0.
     const GnssFix& f = g.fixes[ic];
     size_t k0 = 0;
     while (k0 + 1 < imu.size() && imu.samples[k0].t < f.t) ++k0;
-    NavState& x = al.x0;
+    FilterState& x = al.x0;
     x.t = imu.samples[k0].t;
     RollPitchHeading rph;
     rph.heading = Wrap2Pi(course);
@@ -323,7 +327,7 @@ Result<IntegrationResult> IntegrateLooselyCoupled(const ImuSeries& imu, const Gn
   auto al = Align(imu, gnss, opt);
   if (!al) return al.error();
   out.alignment = al.value().report;
-  NavState x = al.value().x0;
+  FilterState x = al.value().x0;
   const GpsTime s0 = al.value().static_from, s1 = al.value().static_to;
 
   ErrorStateKf kf(n);
@@ -356,16 +360,23 @@ Result<IntegrationResult> IntegrateLooselyCoupled(const ImuSeries& imu, const Gn
   const size_t k_start = al.value().start_index;
   const size_t n_out = imu.size() - k_start;
   out.forward.records.reserve(n_out);
-  Strapdown mech;
+  ins::MechanizerOptions mech_opt;
+  mech_opt.max_dt_s = 10.0;  // longer IMU gaps are reported (imu_gaps) and integrated across
+  ins::Mechanizer mech(x, mech_opt);
   MatrixXd Phi_node = MatrixXd::Identity(n, n), Phi, Qd;
   Vector3d acc_w = Vector3d::Zero(), acc_f = Vector3d::Zero();
   double acc_dt = 0.0;
   Vector3d last_raw_w = Vector3d::Zero();
+  MatrixXd P_minus = kf.P();
+  VectorXd dx_sum = VectorXd::Zero(n);
+  std::vector<double> offset_at;  // time-offset estimate at each forward record
+  offset_at.reserve(n_out);
 
-  auto record = [&](const NavState& s) {
+  auto record = [&](const FilterState& s) {
     TrajectoryRecord r = ToRecord(s);
     r.sd = SdFromP(kf.P(), s.C_l_b);
     out.forward.records.push_back(r);
+    offset_at.push_back(s.time_offset_s);
   };
   auto propagate = [&]() {
     if (acc_dt <= 0.0) return;
@@ -373,7 +384,7 @@ Result<IntegrationResult> IntegrateLooselyCoupled(const ImuSeries& imu, const Gn
     const ContinuousModel m = BuildContinuousModel(L, x, ms, opt.imu);
     Discretize(m, acc_dt, opt.phi, &Phi, &Qd);
     kf.Predict(Phi, Qd);
-    Phi_node = Phi * Phi_node;
+    if (opt.smooth) Phi_node = Phi * Phi_node;
     acc_w.setZero();
     acc_f.setZero();
     acc_dt = 0.0;
@@ -410,11 +421,14 @@ Result<IntegrationResult> IntegrateLooselyCoupled(const ImuSeries& imu, const Gn
   for (size_t k = k_start + 1; k < imu.size(); ++k) {
     const ImuSample& s = imu.samples[k];
     const double dt = SecondsBetween(s.t, imu.samples[k - 1].t);
-    Vector3d dth, dv;
-    CorrectIncrements(x, s, dt, &dth, &dv);
-    mech.Step(s.t, dth, dv, &x);
-    acc_w += dth;
-    acc_f += dv;
+    const ImuSample c = CorrectIncrements(x, s, dt);
+    if (mech.Step(c) != ins::StepStatus::kOk) {
+      mech.SetTime(s.t);  // a gap beyond max_dt_s: listed in imu_gaps, motion in it is lost
+      mech.ResetHistory();
+    }
+    static_cast<ins::NavState&>(x) = mech.state();
+    acc_w += c.dtheta_b;
+    acc_f += c.dv_b;
     acc_dt += dt;
     last_raw_w = s.dtheta_b / dt;
 
@@ -426,8 +440,9 @@ Result<IntegrationResult> IntegrateLooselyCoupled(const ImuSeries& imu, const Gn
     const bool node_due = SecondsBetween(x.t, last_node) >= opt.smoother_node_interval_s - 1e-9 || k + 1 == imu.size();
     if (acc_dt >= opt.propagation_interval_s - 1e-9 || gnss_due || zupt_due || nhc_due || node_due) propagate();
 
-    const MatrixXd P_minus = kf.P();
-    VectorXd dx_sum = VectorXd::Zero(n);
+    const bool any_due = gnss_due || zupt_due || nhc_due || node_due;
+    if (any_due) P_minus = kf.P();
+    if (any_due) dx_sum.setZero();
     bool updated = false;
     auto apply = [&](UpdateKind kind, const Linearized& m, const MatrixXd& R) {
       const int d = static_cast<int>(m.residual.size());
@@ -481,6 +496,7 @@ Result<IntegrationResult> IntegrateLooselyCoupled(const ImuSeries& imu, const Gn
       apply(UpdateKind::kNhc, Nhc(L, x, opt.nhc.C_v_b),
             MatrixXd(Eigen::Matrix2d::Identity() * (opt.nhc.sd_mps * opt.nhc.sd_mps)));
     }
+    if (updated) mech.SetState(x);
     if (updated || node_due) {
       nodes.push_back({x.t, out.forward.records.size(), Phi_node, P_minus, kf.P(), dx_sum});
       Phi_node.setIdentity();
@@ -502,27 +518,48 @@ Result<IntegrationResult> IntegrateLooselyCoupled(const ImuSeries& imu, const Gn
     out.smoothed.reference_point = "IMU centre";
     out.smoothed.comments.push_back("dgpos integrate: loosely coupled, RTS smoothed, " + std::to_string(n) + " states");
     out.smoothed.records.resize(out.forward.records.size());
+    // sd at the nodes (attitude split at the node's heading), interpolated between them.
+    std::vector<Eigen::Matrix<double, 9, 1>> sd_node(nodes.size());
+    for (size_t j = 0; j < nodes.size(); ++j) sd_node[j] = SdFromP(sm.P[j], out.forward.records[nodes[j].imu_index].C_l_b);
     size_t j = 0;
+    VectorXd dx(n);
     for (size_t i = 0; i < out.forward.records.size(); ++i) {
       while (j + 1 < nodes.size() && nodes[j + 1].imu_index <= i) ++j;
-      VectorXd dx;
-      MatrixXd P;
+      Eigen::Matrix<double, 9, 1> sd;
       if (nodes[j].imu_index == i || j + 1 == nodes.size()) {
         dx = sm.dx_after[j];
-        P = sm.P[j];
+        sd = sd_node[j];
       } else {
         // Between nodes the nominal runs from after-node-j to before-node-(j+1): interpolate
         // the smoothed error linearly in time (docs/fusion.md eq. 7.4).
         const double w = SecondsBetween(out.forward.records[i].t, nodes[j].t) / SecondsBetween(nodes[j + 1].t, nodes[j].t);
         dx = (1.0 - w) * sm.dx_after[j] + w * sm.dx_before[j + 1];
-        P = (1.0 - w) * sm.P[j] + w * sm.P[j + 1];
+        sd = (1.0 - w) * sd_node[j] + w * sd_node[j + 1];
       }
-      NavState xs = FromRecord(out.forward.records[i]);
+      FilterState xs = FromRecord(out.forward.records[i]);
       ApplyCorrection(L, dx, &xs);
       TrajectoryRecord r = ToRecord(xs);
-      r.sd = SdFromP(P, xs.C_l_b);
+      r.sd = sd;
       out.smoothed.records[i] = r;
     }
+  }
+  if (L.toff >= 0) {
+    // Re-tag the outputs to the GNSS (GPS) time scale: the forward records with the offset
+    // estimate they were computed with, the smoothed ones with the final estimate (a constant
+    // state: its smoothed value equals the final forward one). docs/fusion.md sec. 5.4.
+    const int64_t shift = SecondsToNs(x.time_offset_s);
+    bool monotonic = true;
+    for (size_t i = 1; i < offset_at.size() && monotonic; ++i)
+      monotonic = out.forward.records[i].t + SecondsToNs(offset_at[i]) >
+                  out.forward.records[i - 1].t + SecondsToNs(offset_at[i - 1]);
+    for (size_t i = 0; i < out.forward.records.size(); ++i)
+      out.forward.records[i].t = out.forward.records[i].t + (monotonic ? SecondsToNs(offset_at[i]) : shift);
+    out.forward.comments.push_back(monotonic ? "time tags = IMU time + the filter's current GNSS-IMU offset estimate"
+                                             : "time tags = IMU time + final GNSS-IMU offset " +
+                                                   std::to_string(x.time_offset_s) + " s");
+    for (TrajectoryRecord& r : out.smoothed.records) r.t = r.t + shift;
+    out.smoothed.comments.push_back("time tags = IMU time + estimated GNSS-IMU offset " +
+                                    std::to_string(x.time_offset_s) + " s");
   }
   if (progress) progress(1.0);
   return out;

@@ -52,7 +52,9 @@ double ChiSquareQuantile(double p, int dof) {
 }
 
 void ErrorStateKf::Predict(const Eigen::MatrixXd& Phi, const Eigen::MatrixXd& Qd) {
-  P_ = Phi * P_ * Phi.transpose() + Qd;
+  // Coefficient-based products: faster than blocked GEMM at these sizes (n <= 25).
+  const Eigen::MatrixXd PhiP = Phi.lazyProduct(P_);
+  P_ = PhiP.lazyProduct(Phi.transpose()) + Qd;
   P_ = 0.5 * (P_ + P_.transpose());
 }
 

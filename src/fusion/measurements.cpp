@@ -16,7 +16,7 @@ namespace {
 constexpr int P = StateLayout::kPos, V = StateLayout::kVel, A = StateLayout::kAtt, BG = StateLayout::kBg;
 }
 
-Vector3d PredictAntennaPositionEnu(const NavState& x, double ref_lat, double ref_lon, double ref_h,
+Vector3d PredictAntennaPositionEnu(const FilterState& x, double ref_lat, double ref_lon, double ref_h,
                                    double dt_extrap_s) {
   const geodesy::Radii R = geodesy::RadiiOfCurvature(ref_lat);
   const Vector3d d_b((x.lon - ref_lon) * (R.N + ref_h) * std::cos(ref_lat), (x.lat - ref_lat) * (R.M + ref_h),
@@ -24,7 +24,7 @@ Vector3d PredictAntennaPositionEnu(const NavState& x, double ref_lat, double ref
   return d_b + x.C_l_b * x.l_ba_b + x.v_eb_l * (dt_extrap_s - x.time_offset_s);
 }
 
-Linearized GnssPosition(const StateLayout& L, const NavState& x, double lat, double lon, double h,
+Linearized GnssPosition(const StateLayout& L, const FilterState& x, double lat, double lon, double h,
                         double dt_extrap_s) {
   Linearized m;
   m.residual = PredictAntennaPositionEnu(x, lat, lon, h, dt_extrap_s);
@@ -37,12 +37,12 @@ Linearized GnssPosition(const StateLayout& L, const NavState& x, double lat, dou
   return m;
 }
 
-Vector3d PredictAntennaVelocity(const NavState& x, const Vector3d& raw_omega_ib_b) {
+Vector3d PredictAntennaVelocity(const FilterState& x, const Vector3d& raw_omega_ib_b) {
   const Vector3d w = (raw_omega_ib_b - x.b_g).cwiseQuotient(Vector3d::Ones() + x.s_g);
   return x.v_eb_l + x.C_l_b * w.cross(x.l_ba_b);
 }
 
-Linearized GnssVelocity(const StateLayout& L, const NavState& x, const Vector3d& raw_omega_ib_b,
+Linearized GnssVelocity(const StateLayout& L, const FilterState& x, const Vector3d& raw_omega_ib_b,
                         const Vector3d& v_meas_l) {
   const Vector3d w = (raw_omega_ib_b - x.b_g).cwiseQuotient(Vector3d::Ones() + x.s_g);
   Linearized m;
@@ -57,7 +57,7 @@ Linearized GnssVelocity(const StateLayout& L, const NavState& x, const Vector3d&
   return m;
 }
 
-Linearized Zupt(const StateLayout& L, const NavState& x) {
+Linearized Zupt(const StateLayout& L, const FilterState& x) {
   Linearized m;
   m.residual = x.v_eb_l;
   m.H = MatrixXd::Zero(3, L.n);
@@ -65,12 +65,12 @@ Linearized Zupt(const StateLayout& L, const NavState& x) {
   return m;
 }
 
-Eigen::Vector2d PredictNhc(const NavState& x, const Matrix3d& C_v_b) {
+Eigen::Vector2d PredictNhc(const FilterState& x, const Matrix3d& C_v_b) {
   const Vector3d v_v = C_v_b * x.C_l_b.transpose() * x.v_eb_l;
   return {v_v.x(), v_v.z()};
 }
 
-Linearized Nhc(const StateLayout& L, const NavState& x, const Matrix3d& C_v_b) {
+Linearized Nhc(const StateLayout& L, const FilterState& x, const Matrix3d& C_v_b) {
   Linearized m;
   m.residual = PredictNhc(x, C_v_b);
   const Matrix3d C_v_l = C_v_b * x.C_l_b.transpose();

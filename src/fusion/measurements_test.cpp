@@ -16,8 +16,8 @@ using Eigen::MatrixXd;
 using Eigen::Vector3d;
 using Eigen::VectorXd;
 
-NavState State() {
-  NavState x;
+FilterState State() {
+  FilterState x;
   x.lat = 40.1 * kDeg;
   x.lon = -105.1 * kDeg;
   x.h = 1600.0;
@@ -30,7 +30,7 @@ NavState State() {
   return x;
 }
 
-MatrixXd NumericJacobian(const StateLayout& L, const NavState& x, const std::function<VectorXd(const NavState&)>& h,
+MatrixXd NumericJacobian(const StateLayout& L, const FilterState& x, const std::function<VectorXd(const FilterState&)>& h,
                          const VectorXd& steps) {
   const VectorXd h0 = h(x);
   MatrixXd J(h0.size(), L.n);
@@ -58,18 +58,18 @@ void ExpectJacobian(const MatrixXd& H, const MatrixXd& J, double tol) {
 const StateLayout kFull = StateLayout::From({true, true, true});
 
 TEST(Jacobian, GnssPosition) {
-  const NavState x = State();
+  const FilterState x = State();
   const double lat = x.lat + 1e-6, lon = x.lon - 2e-6, h = x.h + 3.0, dtx = -0.004;
-  auto f = [&](const NavState& s) -> VectorXd { return PredictAntennaPositionEnu(s, lat, lon, h, dtx); };
+  auto f = [&](const FilterState& s) -> VectorXd { return PredictAntennaPositionEnu(s, lat, lon, h, dtx); };
   const Linearized m = GnssPosition(kFull, x, lat, lon, h, dtx);
   ExpectJacobian(m.H, NumericJacobian(kFull, x, f, Steps(kFull)), 2e-6);
   EXPECT_LT((m.residual - f(x)).norm(), 1e-12);
 }
 
 TEST(Jacobian, GnssVelocity) {
-  const NavState x = State();
+  const FilterState x = State();
   const Vector3d w(0.3, -0.2, 0.5), v_meas(8.1, -11.9, 0.3);
-  auto f = [&](const NavState& s) -> VectorXd { return PredictAntennaVelocity(s, w) - v_meas; };
+  auto f = [&](const FilterState& s) -> VectorXd { return PredictAntennaVelocity(s, w) - v_meas; };
   const Linearized m = GnssVelocity(kFull, x, w, v_meas);
   // first-order in the scale factor: d w / d s = -w/(1+s)^2 vs -w (relative 2e-3)
   ExpectJacobian(m.H, NumericJacobian(kFull, x, f, Steps(kFull)), 3e-3);
@@ -77,15 +77,15 @@ TEST(Jacobian, GnssVelocity) {
 }
 
 TEST(Jacobian, Zupt) {
-  const NavState x = State();
-  auto f = [&](const NavState& s) -> VectorXd { return s.v_eb_l; };
+  const FilterState x = State();
+  auto f = [&](const FilterState& s) -> VectorXd { return s.v_eb_l; };
   ExpectJacobian(Zupt(kFull, x).H, NumericJacobian(kFull, x, f, Steps(kFull)), 1e-8);
 }
 
 TEST(Jacobian, NonHolonomic) {
-  const NavState x = State();
+  const FilterState x = State();
   const Eigen::Matrix3d C_v_b = ExpSO3(Vector3d(0.01, -0.12, 0.09));
-  auto f = [&](const NavState& s) -> VectorXd { return PredictNhc(s, C_v_b); };
+  auto f = [&](const FilterState& s) -> VectorXd { return PredictNhc(s, C_v_b); };
   const Linearized m = Nhc(kFull, x, C_v_b);
   ExpectJacobian(m.H, NumericJacobian(kFull, x, f, Steps(kFull)), 1e-6);
   EXPECT_GT(m.H.cwiseAbs().maxCoeff(), 1.0);  // non-trivial (attitude columns ~ |v|)

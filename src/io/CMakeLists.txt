@@ -1,1 +1,1 @@
-dgpos_module(io DEPS core geodesy gnss photo LIBS yaml-cpp nlohmann_json::nlohmann_json)
+dgpos_module(io DEPS core geodesy gnss photo ins fusion LIBS yaml-cpp nlohmann_json::nlohmann_json)

@@ -30,11 +30,14 @@ struct MeanSensors {
 
 /// Continuous-time F (n x n) and G (n x p) with white-noise vector
 /// w = [gyro ARW(3), accel VRW(3), gyro bias(3), accel bias(3), scale factors(6 if any)];
-/// docs/fusion.md eq. (2.1)–(2.6). Q (p x p, diagonal PSDs) from `spec`.
+/// docs/fusion.md eq. (2.1)–(2.6). Q (p x p, diagonal: only its diagonal is used) from `spec`.
 struct ContinuousModel {
   Eigen::MatrixXd F, G, Q;
+  /// G Q G^T (n x n); filled by BuildContinuousModel from the block structure, computed by
+  /// Discretize when empty.
+  Eigen::MatrixXd W;
 };
-ContinuousModel BuildContinuousModel(const StateLayout& L, const NavState& x, const MeanSensors& s,
+ContinuousModel BuildContinuousModel(const StateLayout& L, const FilterState& x, const MeanSensors& s,
                                      const ImuErrorSpec& spec);
 
 /// Discretisation over dt [s]: Phi = exp(F dt), Qd = int_0^dt Phi(s) G Q G^T Phi(s)^T ds.
@@ -47,9 +50,9 @@ void Discretize(const ContinuousModel& m, double dt, PhiMethod method, Eigen::Ma
 
 /// Feed an estimated error vector back into the navigation state (closed loop): r -= dr,
 /// v -= dv, C_l_b = Exp(phi) C_l_b, biases, scale factors, lever arm, time offset -= theirs.
-void ApplyCorrection(const StateLayout& L, const Eigen::VectorXd& dx, NavState* x);
+void ApplyCorrection(const StateLayout& L, const Eigen::VectorXd& dx, FilterState* x);
 
 /// The inverse: the estimate that has error dx w.r.t. `truth` (tests, Jacobian checks).
-NavState InjectError(const StateLayout& L, const NavState& truth, const Eigen::VectorXd& dx);
+FilterState InjectError(const StateLayout& L, const FilterState& truth, const Eigen::VectorXd& dx);
 
 }  // namespace dgpos::fusion

@@ -44,16 +44,19 @@ struct AlignmentReport {
   double roll_rad = 0.0, pitch_rad = 0.0, heading_rad = 0.0;  ///< initial (roll/pitch/heading FRD/NED)
   double heading_sd_rad = 0.0;
   Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();  ///< initial, from the static mean
+  Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();  ///< initial (along the up axis only)
   std::string note;            ///< e.g. why gyrocompassing was not used
 };
 
 struct IntegrationResult {
-  Trajectory forward;   ///< at the IMU rate, IMU centre, with sd
+  /// At the IMU rate, IMU centre, with sd. With the time-offset state the tags are the IMU
+  /// tags plus the final offset estimate (GNSS time scale), said in a comment line.
+  Trajectory forward;
   Trajectory smoothed;  ///< empty unless Options::smooth
   std::vector<UpdateLog> log;
   AlignmentReport alignment;
   std::vector<TimeGap> imu_gaps;  ///< reported, integrated across (increments are not invented)
-  NavState final_state;           ///< last forward state (sensor error estimates included)
+  FilterState final_state;           ///< last forward state (sensor error estimates included)
   size_t smoother_nodes = 0;
   size_t smoother_bytes = 0;      ///< memory held for the smoother (nodes + nominal records)
   size_t gnss_used = 0, gnss_rejected = 0;

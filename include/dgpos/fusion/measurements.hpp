@@ -22,25 +22,25 @@ struct Linearized {
 /// curvilinear approximation (dN = (M+h) dlat, dE = (N+h) cos(lat) dlon; exact to 1e-9 m
 /// per metre of offset squared over R, i.e. < 1 µm for the < 100 m offsets it is used for).
 /// `dt_extrap_s` extrapolates the IMU position linearly (the fix lies between IMU samples).
-Eigen::Vector3d PredictAntennaPositionEnu(const NavState& x, double ref_lat, double ref_lon, double ref_h,
+Eigen::Vector3d PredictAntennaPositionEnu(const FilterState& x, double ref_lat, double ref_lon, double ref_h,
                                           double dt_extrap_s);
-Linearized GnssPosition(const StateLayout& L, const NavState& x, double lat, double lon, double h,
+Linearized GnssPosition(const StateLayout& L, const FilterState& x, double lat, double lon, double h,
                         double dt_extrap_s);
 
 /// Antenna velocity v_a = v_eb_l + C_l_b (omega_ib_b x l_ba_b) [m/s, ENU] (Earth rate and
 /// transport rate in the lever-arm term neglected: < 1e-5 m/s for a 1 m arm).
 /// `raw_omega_ib_b` is the measured rate [rad/s]; the state's bias and scale factor are
 /// removed inside, so H has gyro-bias and scale-factor columns.
-Eigen::Vector3d PredictAntennaVelocity(const NavState& x, const Eigen::Vector3d& raw_omega_ib_b);
-Linearized GnssVelocity(const StateLayout& L, const NavState& x, const Eigen::Vector3d& raw_omega_ib_b,
+Eigen::Vector3d PredictAntennaVelocity(const FilterState& x, const Eigen::Vector3d& raw_omega_ib_b);
+Linearized GnssVelocity(const StateLayout& L, const FilterState& x, const Eigen::Vector3d& raw_omega_ib_b,
                         const Eigen::Vector3d& v_meas_l);
 
 /// Zero-velocity update: h = v_eb_l.
-Linearized Zupt(const StateLayout& L, const NavState& x);
+Linearized Zupt(const StateLayout& L, const FilterState& x);
 
 /// Non-holonomic constraint: lateral (x) and vertical (z) components of the vehicle-frame
 /// velocity C_v_b C_b_l v_eb_l are zero (v = vehicle RFU axes).
-Eigen::Vector2d PredictNhc(const NavState& x, const Eigen::Matrix3d& C_v_b);
-Linearized Nhc(const StateLayout& L, const NavState& x, const Eigen::Matrix3d& C_v_b);
+Eigen::Vector2d PredictNhc(const FilterState& x, const Eigen::Matrix3d& C_v_b);
+Linearized Nhc(const StateLayout& L, const FilterState& x, const Eigen::Matrix3d& C_v_b);
 
 }  // namespace dgpos::fusion

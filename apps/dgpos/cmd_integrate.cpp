@@ -1,0 +1,125 @@
+// dgpos integrate: INS/GNSS integration (docs/fusion.md). Thin: parse -> config -> Validate
+// -> fusion::IntegrateLooselyCoupled -> write (atomically).
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <memory>
+
+#include "command.hpp"
+#include "dgpos/core/units.hpp"
+#include "dgpos/fusion/integrate.hpp"
+#include "dgpos/io/config.hpp"
+#include "dgpos/io/fusion_io.hpp"
+#include "dgpos/io/gnss_solution_io.hpp"
+#include "dgpos/io/imu_io.hpp"
+#include "dgpos/io/progress.hpp"
+#include "dgpos/io/trajectory_io.hpp"
+
+namespace {
+struct Opts {
+  std::string config, imu, imu_format, gnss, gnss_format, rover, base, nav, mode, out, forward_out, log;
+  std::vector<std::string> sets;
+  bool smooth = false, no_smooth = false, adaptive = false;
+};
+}  // namespace
+
+DGPOS_COMMAND("integrate", "INS/GNSS Kalman filter (loosely coupled) with RTS smoothing", [](CLI::App& sub) {
+  auto o = std::make_shared<Opts>();
+  sub.add_option("--config", o->config, "YAML config (configs/drive-0708.yaml is an example)");
+  sub.add_option("--imu", o->imu, "IMU file (overrides imu.file)");
+  sub.add_option("--imu-format", o->imu_format, "kfgins|binary (overrides imu.format)");
+  sub.add_option("--gnss", o->gnss, "GNSS solution file (overrides gnss.file)");
+  sub.add_option("--gnss-format", o->gnss_format, "kfgins|rtklib (overrides gnss.format)");
+  sub.add_option("--rover", o->rover, "rover RINEX observations (tight coupling)");
+  sub.add_option("--base", o->base, "base RINEX observations (tight coupling)");
+  sub.add_option("--nav", o->nav, "RINEX navigation (tight coupling)");
+  sub.add_option("--mode", o->mode, "lc (loosely coupled) | tc (tightly coupled)");
+  sub.add_flag("--smooth", o->smooth, "RTS smoothing: --out gets the smoothed trajectory");
+  sub.add_flag("--no-smooth", o->no_smooth, "forward filter only");
+  sub.add_flag("--adaptive", o->adaptive, "adaptive R from the innovations (Mohamed & Schwarz 1999)");
+  sub.add_option("--out", o->out, "trajectory CSV (overrides output.file)");
+  sub.add_option("--forward-out", o->forward_out, "also write the forward-filter trajectory here");
+  sub.add_option("--log", o->log, "filter log CSV, one line per update (overrides output.log)");
+  sub.add_option("--set", o->sets, "override a config key: --set imu_errors.gyro_arw_deg_sqrt_h=0.3");
+  return dgpos::cli::Runner([o]() {
+    using namespace dgpos;
+    io::Config cfg;
+    if (!o->config.empty()) {
+      auto c = io::Config::Load(o->config);
+      if (!c) throw DataError(c.error());
+      cfg = c.value();
+    }
+    auto set = cfg.SetAll(o->sets);
+    if (!set) throw DataError(set.error());
+    io::IntegrateConfig ic = io::ReadIntegrateConfig(cfg);
+    // Command-line values override the config (paths on the command line are as given).
+    if (!o->imu.empty()) ic.imu_file = o->imu;
+    if (!o->imu_format.empty()) ic.imu_format = o->imu_format;
+    if (!o->gnss.empty()) ic.gnss_file = o->gnss;
+    if (!o->gnss_format.empty()) ic.gnss_format = o->gnss_format;
+    if (!o->mode.empty()) ic.mode = o->mode;
+    if (!o->out.empty()) ic.out_file = o->out;
+    if (!o->log.empty()) ic.log_file = o->log;
+    if (o->smooth) ic.options.smooth = true;
+    if (o->no_smooth) ic.options.smooth = false;
+    if (o->adaptive) ic.options.adaptive.enabled = true;
+    if (o->smooth && o->no_smooth) return cli::UsageError("integrate", "--smooth and --no-smooth exclude each other");
+    if (ic.mode == "tc" || !o->rover.empty() || !o->base.empty() || !o->nav.empty())
+      return cli::UsageError("integrate",
+                             "tight coupling (--mode tc, --rover/--base/--nav) is not implemented yet; use --mode lc "
+                             "with a GNSS solution (--gnss)");
+    if (ic.mode != "lc") return cli::UsageError("integrate", "--mode must be lc or tc");
+    if (ic.imu_file.empty()) return cli::UsageError("integrate", "no IMU file (--imu or imu.file)");
+    if (ic.gnss_file.empty()) return cli::UsageError("integrate", "no GNSS file (--gnss or gnss.file)");
+    if (ic.out_file.empty()) return cli::UsageError("integrate", "no output (--out or output.file)");
+    std::string why;
+    if (!ic.options.Validate(&why)) return cli::UsageError("integrate", why);
+
+    io::ImuReadOptions ro;
+    ro.gps_week = ic.gps_week;
+    auto imu = io::ReadImu(ic.imu_file, ic.imu_format, ro);
+    if (!imu) throw DataError(imu.error());
+    auto gnss = io::ReadGnssSolution(ic.gnss_file, ic.gnss_format, ic.gps_week);
+    if (!gnss) throw DataError(gnss.error());
+    spdlog::info("IMU {}: {} samples at {:.1f} Hz; GNSS {}: {} epochs", ic.imu_file, imu.value().size(),
+                 imu.value().nominal_rate_hz, ic.gnss_file, gnss.value().fixes.size());
+
+    ProgressBar bar("integrate", !cli::Globals().quiet);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto res = fusion::IntegrateLooselyCoupled(imu.value(), gnss.value(), ic.options, bar.fn());
+    bar.Finish();
+    if (!res) {
+      Error e = res.error();
+      e.file = ic.gnss_file;
+      throw DataError(e);
+    }
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const fusion::IntegrationResult& r = res.value();
+    const fusion::AlignmentReport& a = r.alignment;
+    spdlog::info("alignment: {} at sow {:.3f}: roll {:.3f} pitch {:.3f} heading {:.3f} deg (sd {:.1f} deg); {}",
+                 a.method, a.start.Sow(), a.roll_rad / kDeg, a.pitch_rad / kDeg, a.heading_rad / kDeg,
+                 a.heading_sd_rad / kDeg, a.note);
+    for (const TimeGap& g : r.imu_gaps)
+      spdlog::warn("IMU gap: sow {:.3f} .. {:.3f} ({:.3f} s), integrated across", g.from.Sow(), g.to.Sow(),
+                   SecondsBetween(g.to, g.from));
+    spdlog::info("filter: {} GNSS updates used, {} rejected by the gate; {} smoother nodes ({:.1f} MB); {:.3f} s",
+                 r.gnss_used, r.gnss_rejected, r.smoother_nodes, r.smoother_bytes / 1e6, secs);
+    const Eigen::Vector3d bg = r.final_state.b_g / kDegPerHour, ba = r.final_state.b_a / kMicroG;
+    spdlog::info("final gyro bias [deg/h] {:.1f} {:.1f} {:.1f}; accel bias [ug] {:.0f} {:.0f} {:.0f} (b = RFU); "
+                 "GNSS-IMU time offset {:.4f} s",
+                 bg.x(), bg.y(), bg.z(), ba.x(), ba.y(), ba.z(), r.final_state.time_offset_s);
+
+    const Trajectory& main = ic.options.smooth ? r.smoothed : r.forward;
+    auto w = io::WriteTrajectoryCsv(ic.out_file, main);
+    if (!w) throw DataError(w.error());
+    if (!o->forward_out.empty()) {
+      auto wf = io::WriteTrajectoryCsv(o->forward_out, r.forward);
+      if (!wf) throw DataError(wf.error());
+    }
+    if (!ic.log_file.empty()) {
+      auto wl = io::WriteFilterLog(ic.log_file, r.log);
+      if (!wl) throw DataError(wl.error());
+    }
+    return 0;
+  });
+});

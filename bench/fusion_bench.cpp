@@ -1,0 +1,104 @@
+// Benchmarks of the loosely coupled filter on drive-0708 (55 k IMU epochs at 100 Hz, 2 184 GNSS
+// epochs): a plain mechanization pass over the same samples is the baseline measured in the
+// same run, so the ratio Integrate / Mechanize is machine-independent. Timing never gates CI.
+//   build/bench/dgpos_fusion_bench --benchmark_min_time=2
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <string>
+
+#include "dgpos/fusion/integrate.hpp"
+#include "dgpos/ins/mechanization.hpp"
+#include "dgpos/io/config.hpp"
+#include "dgpos/io/fusion_io.hpp"
+#include "dgpos/io/gnss_solution_io.hpp"
+#include "dgpos/io/imu_io.hpp"
+
+namespace {
+
+struct Drive {
+  bool ok = false;
+  std::string why;
+  dgpos::ImuSeries imu;
+  dgpos::GnssSolution gnss;
+  dgpos::io::IntegrateConfig cfg;
+};
+
+const Drive& Data() {
+  static Drive d = [] {
+    Drive x;
+    const std::filesystem::path root = std::filesystem::path(__FILE__).parent_path().parent_path();
+    auto c = dgpos::io::Config::Load((root / "configs/drive-0708.yaml").string());
+    if (!c) {
+      x.why = c.error().Message();
+      return x;
+    }
+    x.cfg = dgpos::io::ReadIntegrateConfig(c.value());
+    dgpos::io::ImuReadOptions ro;
+    ro.gps_week = x.cfg.gps_week;
+    auto imu = dgpos::io::ReadImu(x.cfg.imu_file, x.cfg.imu_format, ro);
+    auto gnss = dgpos::io::ReadGnssSolution(x.cfg.gnss_file, x.cfg.gnss_format, x.cfg.gps_week);
+    if (!imu || !gnss) {
+      x.why = "drive-0708 data not found (../shared absent?)";
+      return x;
+    }
+    x.imu = imu.value();
+    x.gnss = gnss.value();
+    x.ok = true;
+    return x;
+  }();
+  return d;
+}
+
+void BM_PlainMechanization(benchmark::State& st) {
+  const Drive& d = Data();
+  if (!d.ok) {
+    st.SkipWithError(d.why.c_str());
+    return;
+  }
+  dgpos::ins::NavState x0;
+  x0.t = d.imu.samples.front().t;
+  x0.lat = d.gnss.fixes.front().lat_rad;
+  x0.lon = d.gnss.fixes.front().lon_rad;
+  x0.h = d.gnss.fixes.front().h_m;
+  for (auto _ : st) {
+    auto r = dgpos::ins::MechanizeSeries(x0, d.imu, {});
+    benchmark::DoNotOptimize(r.data());
+  }
+  st.counters["imu_epochs"] = static_cast<double>(d.imu.size());
+}
+BENCHMARK(BM_PlainMechanization)->Unit(benchmark::kMillisecond);
+
+void Integrate(benchmark::State& st, bool smooth, bool nhc) {
+  const Drive& d = Data();
+  if (!d.ok) {
+    st.SkipWithError(d.why.c_str());
+    return;
+  }
+  dgpos::fusion::Options o = d.cfg.options;
+  o.smooth = smooth;
+  o.nhc.enabled = nhc;
+  size_t nodes = 0, bytes = 0;
+  for (auto _ : st) {
+    auto r = dgpos::fusion::IntegrateLooselyCoupled(d.imu, d.gnss, o);
+    if (!r) {
+      st.SkipWithError(r.error().Message().c_str());
+      return;
+    }
+    nodes = r.value().smoother_nodes;
+    bytes = r.value().smoother_bytes;
+    benchmark::DoNotOptimize(r.value().smoothed.records.data());
+  }
+  st.counters["smoother_nodes"] = static_cast<double>(nodes);
+  st.counters["smoother_MB"] = static_cast<double>(bytes) / 1e6;
+}
+void BM_LcForward(benchmark::State& st) { Integrate(st, false, false); }
+void BM_LcForwardSmoother(benchmark::State& st) { Integrate(st, true, false); }
+void BM_LcForwardSmootherNhc(benchmark::State& st) { Integrate(st, true, true); }
+BENCHMARK(BM_LcForward)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LcForwardSmoother)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LcForwardSmootherNhc)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
