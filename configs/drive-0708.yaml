@@ -22,8 +22,8 @@ gnss:
 # (0.04 m/s/sqrt(h)); the engine vibration (0.7-2.6 deg/s gyro std at rest) is far above that, so
 # the white noise here is inflated to what the static data show after averaging over 0.05 s.
 imu_errors:
-  gyro_arw_deg_sqrt_h: 0.6
-  accel_vrw_mps_sqrt_h: 0.3
+  gyro_arw_deg_sqrt_h: 2.0
+  accel_vrw_mps_sqrt_h: 1.0
   gyro_bias_sd_deg_h: 100.0
   gyro_bias_tau_s: 600.0
   accel_bias_sd_ug: 5000.0
@@ -32,7 +32,7 @@ imu_errors:
 states:
   scale_factors: false
   lever_arm: false
-  time_offset: false
+  time_offset: true            # estimated: about -0.08 s on this data (docs/evidence-drive-0708.md)
 
 initial_sd:
   position_m: 0.05
@@ -40,23 +40,23 @@ initial_sd:
   roll_pitch_deg: 1.0
   heading_deg: 10.0            # heading from the GNSS track; the IMU is mounted ~5 deg off the car axis
   lever_arm_m: 0.05
-  time_offset_s: 0.02
+  time_offset_s: 0.1
 
 alignment:
   static_sow: [243261.7, 243296.0]   # the README's static start (34.5 s)
   course_min_speed_mps: 3.0
 
 filter:
-  propagation_interval_s: 0.05
+  propagation_interval_s: 0.1
   phi: taylor2
   gate_probability: 0.9999
   max_consecutive_rejects: 8
   zupt_sd_mps: 0.02
   zupt_interval_s: 0.1
 
-nhc:                           # non-holonomic constraint (car): off by default for the evidence
-  enabled: false
-  sd_mps: 0.1
+nhc:                           # non-holonomic constraint (car)
+  enabled: true
+  sd_mps: 0.05
   interval_s: 0.25
   min_speed_mps: 1.0
   mount_rpy_deg: [0.0, -6.79, 5.35]  # IMU w.r.t. the car axes (repo drive_config.py)

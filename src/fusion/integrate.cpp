@@ -139,9 +139,14 @@ Result<Alignment> Align(const ImuSeries& imu, const GnssSolution& g, const Optio
       break;
     }
   }
-  if (!found)
-    return Error{"", 0, "alignment", "the GNSS track never reaches alignment.course_min_speed_mps; no heading"};
-  const Vector3d v_c = TrackVelocity(g, ic);
+  const double lat0 = g.fixes.front().lat_rad;
+  const double gc_err = opt.imu.gyro_bias_sd / (geodesy::kOmegaIe * std::cos(lat0));
+  const bool gyrocompass = have_static && gc_err < 3.0 * kDeg;
+  if (!found && !gyrocompass)
+    return Error{"", 0, "alignment",
+                 "the GNSS track never reaches alignment.course_min_speed_mps and the gyros are too poor for "
+                 "gyrocompassing: no heading"};
+  const Vector3d v_c = found ? TrackVelocity(g, ic) : Vector3d::Zero();
   const double course = std::atan2(v_c.x(), v_c.y());
 
   if (have_static) {
@@ -161,13 +166,11 @@ Result<Alignment> Align(const ImuSeries& imu, const GnssSolution& g, const Optio
     const Vector3d up_b = f_mean.normalized();
     // Gyrocompassing accuracy ~ gyro bias / (omega_ie cos lat) (thesis 6.4): refuse it when
     // the specified bias makes it worse than 3 deg and take the heading from the GNSS track.
-    const double lat = g.fixes.front().lat_rad;
-    const double w_h = geodesy::kOmegaIe * std::cos(lat);
-    const double gc_err = opt.imu.gyro_bias_sd / w_h;
+    const double lat = lat0;
     double heading0;
     Vector3d bg0 = Vector3d::Zero();
     std::string note;
-    if (gc_err < 3.0 * kDeg) {
+    if (gyrocompass) {
       // Gyrocompassing: the horizontal Earth rate points north.
       const Matrix3d C0 = LevelledAttitude(up_b, 0.0);
       const Vector3d w_l = C0 * w_mean;
@@ -434,7 +437,7 @@ Result<IntegrationResult> IntegrateLooselyCoupled(const ImuSeries& imu, const Gn
 
     const bool in_static = x.t > s0 && x.t <= s1;
     const bool gnss_due = gi < gnss.fixes.size() && gnss.fixes[gi].t - SecondsToNs(x.time_offset_s) <= x.t;
-    const bool zupt_due = in_static && SecondsBetween(x.t, last_zupt) >= opt.zupt_interval_s - 1e-9;
+    const bool zupt_due = opt.zupt && in_static && SecondsBetween(x.t, last_zupt) >= opt.zupt_interval_s - 1e-9;
     const bool nhc_due = opt.nhc.enabled && !in_static && x.v_eb_l.norm() >= opt.nhc.min_speed_mps &&
                          SecondsBetween(x.t, last_nhc) >= opt.nhc.interval_s - 1e-9;
     const bool node_due = SecondsBetween(x.t, last_node) >= opt.smoother_node_interval_s - 1e-9 || k + 1 == imu.size();

@@ -84,6 +84,7 @@ IntegrateConfig ReadIntegrateConfig(const Config& c) {
     c.Fail("filter.phi", "must be taylor2 or vanloan");
   o.gate.probability = c.GetDouble("filter.gate_probability", o.gate.probability);
   o.gate.max_consecutive_rejects = c.GetInt("filter.max_consecutive_rejects", o.gate.max_consecutive_rejects);
+  o.zupt = c.GetBool("filter.zupt", o.zupt);
   o.zupt_sd_mps = c.GetDouble("filter.zupt_sd_mps", o.zupt_sd_mps);
   o.zupt_interval_s = c.GetDouble("filter.zupt_interval_s", o.zupt_interval_s);
 

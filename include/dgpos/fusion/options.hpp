@@ -103,6 +103,7 @@ struct Options {
   double gnss_sd_scale = 1.0;   ///< multiplies the file's sd
   double gnss_sd_floor_m = 0.01;///< lower bound of the GNSS position sd [m]
   bool use_gnss_velocity = true;///< when the solution has velocities
+  bool zupt = true;             ///< zero-velocity updates in the static window
   double zupt_sd_mps = 0.02;
   double zupt_interval_s = 0.1;
   bool smooth = true;
