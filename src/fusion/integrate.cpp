@@ -254,7 +254,7 @@ Result<Alignment> Align(const ImuSeries& imu, const GnssSolution& g, const Optio
   return al;
 }
 
-/// Moving-window innovation covariance for the adaptive R (Mohamed & Schwarz 1999 eq. 21).
+/// Moving-window innovation covariance for the adaptive R (Mohamed & Schwarz 1999).
 struct AdaptiveWindow {
   std::deque<VectorXd> v;
   void Push(const VectorXd& x, int n) {
@@ -472,7 +472,7 @@ Result<IntegrationResult> IntegrateLooselyCoupled(const ImuSeries& imu, const Gn
       Vector3d sd = (f.sd_enu_m * opt.gnss_sd_scale).cwiseMax(opt.gnss_sd_floor_m);
       MatrixXd R = sd.cwiseAbs2().asDiagonal();
       if (opt.adaptive.enabled && static_cast<int>(adapt_pos.v.size()) >= opt.adaptive.window) {
-        // R^ = C_v - H P- H^T (Mohamed & Schwarz 1999 eq. 21), diagonal, bounded below.
+        // R^ = C_v - H P- H^T (Mohamed & Schwarz 1999), diagonal, bounded below.
         const MatrixXd Rh = adapt_pos.Cv() - m.H * kf.P() * m.H.transpose();
         for (int k2 = 0; k2 < 3; ++k2) R(k2, k2) = std::max(Rh(k2, k2), opt.adaptive.min_scale * R(k2, k2));
       }
@@ -547,22 +547,30 @@ Result<IntegrationResult> IntegrateLooselyCoupled(const ImuSeries& imu, const Gn
     }
   }
   if (L.toff >= 0) {
-    // Re-tag the outputs to the GNSS (GPS) time scale: the forward records with the offset
-    // estimate they were computed with, the smoothed ones with the final estimate (a constant
-    // state: its smoothed value equals the final forward one). docs/fusion.md sec. 5.4.
-    const int64_t shift = SecondsToNs(x.time_offset_s);
-    bool monotonic = true;
-    for (size_t i = 1; i < offset_at.size() && monotonic; ++i)
-      monotonic = out.forward.records[i].t + SecondsToNs(offset_at[i]) >
-                  out.forward.records[i - 1].t + SecondsToNs(offset_at[i - 1]);
-    for (size_t i = 0; i < out.forward.records.size(); ++i)
-      out.forward.records[i].t = out.forward.records[i].t + (monotonic ? SecondsToNs(offset_at[i]) : shift);
-    out.forward.comments.push_back(monotonic ? "time tags = IMU time + the filter's current GNSS-IMU offset estimate"
-                                             : "time tags = IMU time + final GNSS-IMU offset " +
-                                                   std::to_string(x.time_offset_s) + " s");
-    for (TrajectoryRecord& r : out.smoothed.records) r.t = r.t + shift;
-    out.smoothed.comments.push_back("time tags = IMU time + estimated GNSS-IMU offset " +
-                                    std::to_string(x.time_offset_s) + " s");
+    // Express the outputs in the GNSS (GPS) time scale, keeping the IMU tags: the record
+    // tagged T is the state at IMU time T - offset, interpolated in the IMU-time trajectory
+    // (forward: the offset estimate of that record; smoothed: the final estimate, a constant
+    // state). Records whose IMU time falls outside the record are dropped. docs/fusion.md 5.4.
+    auto shift = [&](const Trajectory& in, bool per_record) {
+      Trajectory o;
+      o.reference_point = in.reference_point;
+      o.comments = in.comments;
+      o.records.reserve(in.records.size());
+      for (size_t i = 0; i < in.records.size(); ++i) {
+        const double tau = per_record ? offset_at[i] : x.time_offset_s;
+        auto r = InterpolateTrajectory(in, in.records[i].t - SecondsToNs(tau));
+        if (!r) continue;
+        TrajectoryRecord rec = r.value();
+        rec.t = in.records[i].t;
+        o.records.push_back(rec);
+      }
+      o.comments.push_back(per_record ? "GPS time: state at IMU time (tag - the filter's current GNSS-IMU offset)"
+                                      : "GPS time: state at IMU time (tag - estimated GNSS-IMU offset " +
+                                            std::to_string(x.time_offset_s) + " s)");
+      return o;
+    };
+    out.forward = shift(out.forward, true);
+    if (opt.smooth) out.smoothed = shift(out.smoothed, false);
   }
   if (progress) progress(1.0);
   return out;

@@ -49,8 +49,9 @@ struct AlignmentReport {
 };
 
 struct IntegrationResult {
-  /// At the IMU rate, IMU centre, with sd. With the time-offset state the tags are the IMU
-  /// tags plus the final offset estimate (GNSS time scale), said in a comment line.
+  /// At the IMU rate, IMU centre, with sd. With the time-offset state the records are
+  /// expressed in the GNSS time scale (the state at IMU time tag - offset; a comment says so)
+  /// and the last |offset| seconds are dropped.
   Trajectory forward;
   Trajectory smoothed;  ///< empty unless Options::smooth
   std::vector<UpdateLog> log;

@@ -64,7 +64,7 @@ struct GateOptions {
   int max_consecutive_rejects = 8;   ///< then the update of that kind is forced in (logged)
 };
 
-/// Innovation-based adaptive estimation of R (Mohamed & Schwarz 1999, eq. 17–21): the
+/// Innovation-based adaptive estimation of R (Mohamed & Schwarz 1999): the
 /// innovation covariance estimated over a moving window, R^ = C_v - H P- H^T, kept >= the
 /// nominal R times `min_scale`.
 struct AdaptiveOptions {
