@@ -64,7 +64,7 @@ struct GateOptions {
   int max_consecutive_rejects = 8;   ///< then the update of that kind is forced in (logged)
 };
 
-/// Innovation-based adaptive estimation of R (Mohamed & Schwarz 1999, eq. 17–21): the
+/// Innovation-based adaptive estimation of R (Mohamed & Schwarz 1999): the
 /// innovation covariance estimated over a moving window, R^ = C_v - H P- H^T, kept >= the
 /// nominal R times `min_scale`.
 struct AdaptiveOptions {
@@ -103,6 +103,7 @@ struct Options {
   double gnss_sd_scale = 1.0;   ///< multiplies the file's sd
   double gnss_sd_floor_m = 0.01;///< lower bound of the GNSS position sd [m]
   bool use_gnss_velocity = true;///< when the solution has velocities
+  bool zupt = true;             ///< zero-velocity updates in the static window
   double zupt_sd_mps = 0.02;
   double zupt_interval_s = 0.1;
   bool smooth = true;
