@@ -72,6 +72,8 @@ double LatitudeFromStatic(const Vector3d& omega_ib_b, const Vector3d& f_ib_b) {
 }
 
 Result<AlignmentReport> Align(const ImuSeries& imu, GpsTime t0, GpsTime t1, const AlignmentOptions& opt) {
+  std::string why;
+  if (!opt.Validate(&why)) return Error{"", 0, "options", why};
   AlignmentReport rep;
   rep.t0 = t0;
   rep.t1 = t1;

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "dgpos/core/error.hpp"
 #include "dgpos/core/rotation.hpp"
 #include "dgpos/geodesy/wgs84.hpp"
 
@@ -65,7 +66,10 @@ bool MechanizerOptions::Validate(std::string* why) const {
 }
 
 Mechanizer::Mechanizer(const NavState& initial, const MechanizerOptions& options)
-    : state_(initial), options_(options) {}
+    : state_(initial), options_(options) {
+  std::string why;
+  DGPOS_CHECK(options_.Validate(&why));  // programmer error: validate user options before
+}
 
 StepStatus Mechanizer::Step(const ImuSample& s) {
   const int64_t dt_ns = s.t - state_.t;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dgpos/core/error.hpp"
 #include "dgpos/core/rotation.hpp"
 #include "dgpos/core/units.hpp"
 #include "dgpos/geodesy/wgs84.hpp"
@@ -416,6 +417,8 @@ FlightSimulation PlanFlight(const Scenario& s) {
 }
 
 FlightSimulation SimulateFlight(const Scenario& s, const ProgressFn& progress) {
+  std::string why;
+  DGPOS_CHECK(s.Validate(&why));  // programmer error: io::ScenarioFromConfig validates user input
   FlightSimulation out = PlanFlight(s);
   const int64_t step_ns = static_cast<int64_t>(std::llround(1e9 / s.imu_rate_hz));
   const size_t n = static_cast<size_t>((out.end - s.start) / step_ns);
