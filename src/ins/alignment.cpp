@@ -143,10 +143,10 @@ Result<AlignmentReport> Align(const ImuSeries& imu, GpsTime t0, GpsTime t1, cons
   rep.coarse.sd = Vector3d(sd_tilt, sd_tilt, sd_az);
   rep.heading_valid = sd_az <= opt.max_heading_sd;
   if (!rep.heading_valid) {
-    rep.message = Fmt(
-        "gyros too noisy for gyrocompassing: predicted azimuth 1-sigma %.2f deg exceeds %.2f deg "
-        "(white noise %.3g deg/sqrt(h) over %.0f s",
-        sd_az / kDeg, opt.max_heading_sd / kDeg, rep.arw / kDegPerSqrtHour, T);
+    rep.message = sd_az < kPi ? Fmt("gyros too noisy for gyrocompassing: predicted azimuth 1-sigma %.2f deg", sd_az / kDeg)
+                              : std::string("gyros too noisy for gyrocompassing: predicted azimuth 1-sigma > 180 deg");
+    rep.message += Fmt(" exceeds %.2f deg (white noise %.3g deg/sqrt(h) over %.0f s", opt.max_heading_sd / kDeg,
+                       rep.arw / kDegPerSqrtHour, T);
     rep.message += Fmt(", bias prior %.3g deg/h); heading NOT determined: use an in-flight alignment "
                        "(thesis 6.4) or an external heading",
                        opt.gyro_bias_sd / kDegPerHour);
