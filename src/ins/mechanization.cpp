@@ -167,9 +167,12 @@ StepStatus Mechanizer::Step(const ImuSample& s) {
 
 void Mechanizer::CorrectPosition(const Eigen::Vector3d& d_enu_m) {
   const geodesy::Radii r = geodesy::RadiiOfCurvature(state_.lat);
-  state_.lat += d_enu_m.y() / (r.M + state_.h);
+  const double dlat = d_enu_m.y() / (r.M + state_.h);
   state_.lon += d_enu_m.x() / ((r.N + state_.h) * std::cos(state_.lat));
+  state_.lat += dlat;
   state_.h += d_enu_m.z();
+  prev_lat_ += dlat;
+  prev_h_ += d_enu_m.z();
 }
 
 void Mechanizer::CorrectAttitude(const Eigen::Vector3d& rot_l) { state_.C_l_b = ExpSO3(rot_l) * state_.C_l_b; }

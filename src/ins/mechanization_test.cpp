@@ -87,6 +87,18 @@ TEST(Mechanizer, RefusesNonPositiveAndGapSteps) {
   EXPECT_NE(why.find("max_dt_s"), std::string::npos);
 }
 
+TEST(Mechanizer, CorrectionsAddInTheirFrames) {
+  const Matrix3d C = C_l_b_FromRollPitchHeading({0.1, -0.2, 1.0});
+  Mechanizer m(StaticState(C));
+  m.CorrectPosition(Vector3d(1.0, 2.0, 3.0));
+  EXPECT_LT((EnuError(m.state()) - Vector3d(1.0, 2.0, 3.0)).norm(), 1e-6);
+  m.CorrectVelocity(Vector3d(0.1, 0.2, 0.3));
+  EXPECT_EQ(m.state().v_eb_l, Vector3d(0.1, 0.2, 0.3));
+  const Vector3d rot(1e-4, -2e-4, 3e-4);
+  m.CorrectAttitude(rot);
+  EXPECT_LT((LogSO3(m.state().C_l_b * C.transpose()) - rot).norm(), 1e-15);
+}
+
 // Accelerometer bias b on the east axis: Schuler oscillation x(t) = b/ω_s² (1 - cos ω_s t),
 // so the error at half the Schuler period (84.4 min) is 2 b / ω_s² (Britting 1971, ch. 9;
 // Titterton & Weston 2004 eq. 12.13). Foucault rotation at 50.9° N shrinks it by 0.3 %.

@@ -88,13 +88,22 @@ class Mechanizer {
   const MechanizerOptions& options() const { return options_; }
 
   /// Replace the whole state (e.g. after a filter update). Keeps the increment history (the
-  /// next step's coning/sculling terms use the previous sample).
-  void SetState(const NavState& s) { state_ = s; }
+  /// next step's coning/sculling terms use the previous sample); the next step's Earth terms
+  /// are then taken at the start instead of the extrapolated mid-point.
+  void SetState(const NavState& s) {
+    state_ = s;
+    have_prev_state_ = false;
+  }
   /// Closed-loop corrections, each ADDED to the state (the filter chooses signs):
   /// position by an offset in the local ENU frame [m] (converted with M+h and (N+h) cos lat),
   void CorrectPosition(const Eigen::Vector3d& d_enu_m);
   /// velocity by dv_l [m/s] (v_eb_l += dv_l),
-  void CorrectVelocity(const Eigen::Vector3d& dv_l) { state_.v_eb_l += dv_l; }
+  /// (The corrections also shift the state one step back, so the mid-point extrapolation of
+  /// the next step is not disturbed by the jump.)
+  void CorrectVelocity(const Eigen::Vector3d& dv_l) {
+    state_.v_eb_l += dv_l;
+    prev_v_eb_l_ += dv_l;
+  }
   /// attitude by a small rotation rot_l [rad] resolved in l: C_l_b <- Exp(rot_l) * C_l_b.
   /// (If the filter's misalignment psi is defined by C_l_b_computed = (I - [psi×]) C_l_b_true,
   /// the correction is rot_l = +psi.)
