@@ -91,7 +91,7 @@ TEST(Mechanizer, CorrectionsAddInTheirFrames) {
   const Matrix3d C = C_l_b_FromRollPitchHeading({0.1, -0.2, 1.0});
   Mechanizer m(StaticState(C));
   m.CorrectPosition(Vector3d(1.0, 2.0, 3.0));
-  EXPECT_LT((EnuError(m.state()) - Vector3d(1.0, 2.0, 3.0)).norm(), 1e-6);
+  EXPECT_LT((EnuError(m.state()) - Vector3d(1.0, 2.0, 3.0)).norm(), 1e-5);  // curvilinear: first order in d/R
   m.CorrectVelocity(Vector3d(0.1, 0.2, 0.3));
   EXPECT_EQ(m.state().v_eb_l, Vector3d(0.1, 0.2, 0.3));
   const Vector3d rot(1e-4, -2e-4, 3e-4);
