@@ -33,7 +33,10 @@ DGPOS_COMMAND("simulate", "Simulate a flight: truth trajectory and IMU data of a
   auto o = std::make_shared<Opts>();
   sub.add_option("scenario", o->scenario, "Scenario YAML (default: the thesis Cologne flight)");
   sub.add_option("--grade", o->grade, "IMU grade: ideal|navigation|tactical|consumer (overrides imu.grade)");
-  sub.add_option("--set", o->sets, "Override a scenario key, e.g. --set site.lat_deg=46.5 (repeatable)");
+  sub.add_option("--set", o->sets, "Override a scenario key, e.g. --set site.lat_deg=46.5 (repeatable)")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   sub.add_option("--out", o->out, "Output folder (created)")->required();
   return dgpos::cli::Runner([o]() {
     dgpos::io::Config cfg;
