@@ -98,7 +98,9 @@ Result<AlignmentReport> Align(const ImuSeries& imu, GpsTime t0, GpsTime t1, cons
   HannMean(w, 0, n, &rep.omega_ib_b);
   HannMean(f, 0, n, &rep.f_ib_b);
   const double g = geodesy::NormalGravity_l(opt.lat, opt.h).norm();
-  if (std::abs(rep.f_ib_b.norm() - g) > 0.005 * g)
+  // |f| must be gravity within what accelerometer errors allow (2 % covers consumer MEMS
+  // scale factors; a moving vehicle or a unit error shows up far beyond that).
+  if (std::abs(rep.f_ib_b.norm() - g) > 0.02 * g + 3.0 * opt.accel_bias_sd)
     return Error{"", 0, "static",
                  Fmt("mean specific force %.4f m/s^2 differs from gravity %.4f m/s^2: not static or wrong units",
                      rep.f_ib_b.norm(), g)};

@@ -73,7 +73,8 @@ Eigen::Matrix3d CoarseAlignment(const Eigen::Vector3d& omega_ib_b, const Eigen::
 double LatitudeFromStatic(const Eigen::Vector3d& omega_ib_b, const Eigen::Vector3d& f_ib_b);
 
 /// Align on the static samples with t in (t0, t1]. Errors: too few samples (< 10 s), motion
-/// detected (|f| not within 0.5 % of g), non-finite data.
+/// detected (|f| not within 2 % + 3 accel_bias_sd of g, or 10-s block means of f differing by
+/// more than 0.05 m/s^2), non-finite data.
 Result<AlignmentReport> Align(const ImuSeries& imu, GpsTime t0, GpsTime t1, const AlignmentOptions& opt);
 
 }  // namespace dgpos::ins
