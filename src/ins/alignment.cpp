@@ -72,6 +72,8 @@ double LatitudeFromStatic(const Vector3d& omega_ib_b, const Vector3d& f_ib_b) {
 }
 
 Result<AlignmentReport> Align(const ImuSeries& imu, GpsTime t0, GpsTime t1, const AlignmentOptions& opt) {
+  std::string why;
+  if (!opt.Validate(&why)) return Error{"", 0, "options", why};
   AlignmentReport rep;
   rep.t0 = t0;
   rep.t1 = t1;
@@ -96,7 +98,9 @@ Result<AlignmentReport> Align(const ImuSeries& imu, GpsTime t0, GpsTime t1, cons
   HannMean(w, 0, n, &rep.omega_ib_b);
   HannMean(f, 0, n, &rep.f_ib_b);
   const double g = geodesy::NormalGravity_l(opt.lat, opt.h).norm();
-  if (std::abs(rep.f_ib_b.norm() - g) > 0.005 * g)
+  // |f| must be gravity within what accelerometer errors allow (2 % covers consumer MEMS
+  // scale factors; a moving vehicle or a unit error shows up far beyond that).
+  if (std::abs(rep.f_ib_b.norm() - g) > 0.02 * g + 3.0 * opt.accel_bias_sd)
     return Error{"", 0, "static",
                  Fmt("mean specific force %.4f m/s^2 differs from gravity %.4f m/s^2: not static or wrong units",
                      rep.f_ib_b.norm(), g)};
@@ -141,10 +145,10 @@ Result<AlignmentReport> Align(const ImuSeries& imu, GpsTime t0, GpsTime t1, cons
   rep.coarse.sd = Vector3d(sd_tilt, sd_tilt, sd_az);
   rep.heading_valid = sd_az <= opt.max_heading_sd;
   if (!rep.heading_valid) {
-    rep.message = Fmt(
-        "gyros too noisy for gyrocompassing: predicted azimuth 1-sigma %.2f deg exceeds %.2f deg "
-        "(white noise %.3g deg/sqrt(h) over %.0f s",
-        sd_az / kDeg, opt.max_heading_sd / kDeg, rep.arw / kDegPerSqrtHour, T);
+    rep.message = sd_az < kPi ? Fmt("gyros too noisy for gyrocompassing: predicted azimuth 1-sigma %.2f deg", sd_az / kDeg)
+                              : std::string("gyros too noisy for gyrocompassing: predicted azimuth 1-sigma > 180 deg");
+    rep.message += Fmt(" exceeds %.2f deg (white noise %.3g deg/sqrt(h) over %.0f s", opt.max_heading_sd / kDeg,
+                       rep.arw / kDegPerSqrtHour, T);
     rep.message += Fmt(", bias prior %.3g deg/h); heading NOT determined: use an in-flight alignment "
                        "(thesis 6.4) or an external heading",
                        opt.gyro_bias_sd / kDegPerHour);
