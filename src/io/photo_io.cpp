@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -23,7 +24,10 @@ namespace {
 // A CSV with a header line naming the columns; '#' lines are comments, blank lines skipped.
 class HeaderCsv {
  public:
-  HeaderCsv(std::string path, std::string text) : path_(std::move(path)), text_(std::move(text)), cur_(text_) {}
+  // The text lives on the heap so the cursor's view survives moves of this object (a
+  // short std::string would keep its characters inside the object).
+  HeaderCsv(std::string path, std::string text)
+      : path_(std::move(path)), text_(std::make_unique<const std::string>(std::move(text))), cur_(*text_) {}
 
   /// Reads up to and including the header. `required` must all be present.
   Result<bool> Header(const std::vector<std::string>& required) {
@@ -68,7 +72,7 @@ class HeaderCsv {
   }
   GpsTime Time(const std::string& week_col, const std::string& sow_col) const {
     const double w = Number(week_col), s = Number(sow_col);
-    if (w != std::floor(w) || w < 0 || w > 1e5) throw DataError(path_, line(), week_col, "not a GPS week number");
+    if (w != std::floor(w) || w < 0 || w > 9999) throw DataError(path_, line(), week_col, "not a GPS week number (0..9999)");
     if (s < 0 || s >= kSecPerWeek) throw DataError(path_, line(), sow_col, "seconds of week outside [0, 604800)");
     return GpsTime::FromWeekSow(static_cast<int>(w), s);
   }
@@ -82,7 +86,8 @@ class HeaderCsv {
   const std::vector<std::string>& comments() const { return comments_; }
 
  private:
-  std::string path_, text_;
+  std::string path_;
+  std::unique_ptr<const std::string> text_;
   LineCursor cur_;
   std::vector<std::string_view> f_;
   std::map<std::string, int> col_;
