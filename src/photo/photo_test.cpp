@@ -160,6 +160,37 @@ TEST(MappingFrame, TmAndConvergenceAgainstPyproj) {
   EXPECT_EQ(n, 8);
 }
 
+TEST(ExteriorOrientation, MatchesIndependentPyprojImplementation) {
+  // scripts/oracles/photo_eo_pyproj.py re-implements eq. 2.1 + thesis 6.3 with numpy/pyproj.
+  std::ifstream f(std::string(DGPOS_SOURCE_DIR) + "/data/golden/photo/eo_pyproj.csv");
+  ASSERT_TRUE(f.good());
+  const MappingFrame m = MissionFrame(6.46 * kDeg);
+  std::string line;
+  int n = 0;
+  while (std::getline(f, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == 'l') continue;
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream s(line);
+    double v[18];
+    for (double& x : v) s >> x;
+    TrajectoryRecord r;
+    r.lat_rad = v[0] * kDeg, r.lon_rad = v[1] * kDeg, r.h_m = v[2];
+    r.C_l_b = C_l_b_FromRollPitchHeading({v[3] * kDeg, v[4] * kDeg, v[5] * kDeg});
+    Camera cam;
+    cam.l_bc_b = {v[6], v[7], v[8]};
+    cam.boresight = {v[9] * kDeg, v[10] * kDeg, v[11] * kDeg};
+    const ExteriorOrientation eo = EoFromPose(r, cam, m);
+    EXPECT_NEAR(eo.easting_m, v[12], 1e-4) << line;
+    EXPECT_NEAR(eo.northing_m, v[13], 1e-4) << line;
+    EXPECT_NEAR(eo.h_m, v[14], 1e-5) << line;
+    EXPECT_NEAR(WrapPi(eo.opk_m.omega - v[15] * kDeg), 0.0, 5e-9) << line;
+    EXPECT_NEAR(eo.opk_m.phi - v[16] * kDeg, 0.0, 5e-9) << line;
+    EXPECT_NEAR(WrapPi(eo.opk_m.kappa - v[17] * kDeg), 0.0, 5e-9) << line;
+    ++n;
+  }
+  EXPECT_EQ(n, 5);
+}
+
 TEST(MappingFrame, C_m_lRotatesTrueNorthByConvergence) {
   const MappingFrame m = MissionFrame();
   const double lat = 50.9 * kDeg, lon = 6.50 * kDeg;  // east of the CM: grid north east of true north
