@@ -57,6 +57,15 @@ awk '$1=="RMS" { if ($2 > 0.03 || $3 > 0.03 || $4 > 0.05) exit 1; found=1 } END 
   || fail "check-point RMS above the image-noise level"
 [[ $(grep -vc '^#' "$T/g.csv") == 98 ]] || fail "expected 97 intersected points"
 
+# The same in UTM 32N (EPSG code): the check-point statistics do not depend on the mapping frame.
+"$DGPOS" eo -q --traj "$T/traj.csv" --events "$T/b/events.csv" --camera "$T/b/camera.yaml" --calib "$T/calib.json" \
+  --crs EPSG:32632 --out "$T/eo_utm.csv"
+grep -q '^# crs: EPSG:32632$' "$T/eo_utm.csv" || fail "crs line"
+"$DGPOS" georef -q --eo "$T/eo_utm.csv" --camera "$T/b/camera.yaml" --image-points "$T/b/image_points.csv" --intersect \
+  --checkpoints "$T/b/checkpoints.csv" --image-sigma-um 4.5 --out "$T/g_utm.csv" > "$T/stats_utm.txt"
+diff <(grep -E '^(Mean|STD|RMS|MaxDev)' "$T/stats.txt") <(grep -E '^(Mean|STD|RMS|MaxDev)' "$T/stats_utm.txt") \
+  || fail "statistics differ between TM and UTM"
+
 # Single rays onto the mean ground height and onto a DEM (flat grid at the ground height).
 "$DGPOS" georef -q --eo "$T/eo.csv" --camera "$T/b/camera.yaml" --image-points "$T/b/image_points.csv" --height 100 \
   --out "$T/g1.csv"
