@@ -49,16 +49,17 @@ class HeaderCsv {
     return Error{path_, 0, "", "no header line (file empty?)"};
   }
   bool Has(const std::string& c) const { return col_.count(c) > 0; }
-  /// Next data row; false at the end. Error for a wrong column count.
-  Result<bool> Next() {
+  /// Next data row; false at the end. Throws DataError for a wrong column count (callers run
+  /// inside Guard).
+  bool Next() {
     std::string_view line;
     while (cur_.Next(&line)) {
       const std::string_view t = Trim(line);
       if (t.empty() || t.front() == '#') continue;
       SplitExact(t, ',', &f_);
       if (f_.size() != ncols_)
-        return Error{path_, cur_.line_number(), "",
-                     "expected " + std::to_string(ncols_) + " columns as in the header, found " + std::to_string(f_.size())};
+        throw DataError(path_, cur_.line_number(), "",
+                        "expected " + std::to_string(ncols_) + " columns as in the header, found " + std::to_string(f_.size()));
       return true;
     }
     return false;
@@ -213,10 +214,7 @@ Result<std::vector<photo::CameraEvent>> ReadEvents(const std::string& path) {
     if (!h.ok()) return h.error();
     std::vector<photo::CameraEvent> ev;
     std::set<std::string> ids;
-    while (true) {
-      auto n = c.Next();
-      if (!n.ok()) return n.error();
-      if (!n.value()) break;
+    while (c.Next()) {
       photo::CameraEvent e{c.NonEmpty("photo_id"), c.Time("gps_week", "gps_sow")};
       if (!ids.insert(e.photo_id).second) return Error{path, c.line(), "photo_id", "duplicate photo_id '" + e.photo_id + "'"};
       if (!ev.empty() && e.t <= ev.back().t)
@@ -291,10 +289,7 @@ Result<EoFile> ReadEoCsv(const std::string& path) {
     bool sd = true;
     for (const char* k : {"sd_e_m", "sd_n_m", "sd_h_m", "sd_omega_deg", "sd_phi_deg", "sd_kappa_deg"}) sd = sd && c.Has(k);
     std::set<std::string> ids;
-    while (true) {
-      auto n = c.Next();
-      if (!n.ok()) return n.error();
-      if (!n.value()) break;
+    while (c.Next()) {
       ExteriorOrientation e;
       e.photo_id = c.NonEmpty("photo_id");
       if (!ids.insert(e.photo_id).second) return Error{path, c.line(), "photo_id", "duplicate photo_id '" + e.photo_id + "'"};
@@ -388,10 +383,7 @@ Result<std::vector<photo::ImagePoint>> ReadImagePoints(const std::string& path) 
     if (!h.ok()) return h.error();
     std::vector<photo::ImagePoint> out;
     std::set<std::pair<std::string, std::string>> seen;
-    while (true) {
-      auto n = c.Next();
-      if (!n.ok()) return n.error();
-      if (!n.value()) break;
+    while (c.Next()) {
       photo::ImagePoint p{c.NonEmpty("photo_id"), c.NonEmpty("point_id"),
                           Eigen::Vector2d(c.Number("x_mm") * 1e-3, c.Number("y_mm") * 1e-3)};
       if (p.xy_m.cwiseAbs().maxCoeff() > 1.0) return Error{path, c.line(), "x_mm", "image coordinate beyond 1000 mm"};
@@ -429,10 +421,7 @@ Result<std::vector<photo::ControlPoint>> ReadControlPoints(const std::string& pa
     if (!geo && !frame) return Error{path, 1, "easting_m", "grid coordinates need a mapping frame (--crs)"};
     std::vector<photo::ControlPoint> out;
     std::set<std::string> ids;
-    while (true) {
-      auto n = c.Next();
-      if (!n.ok()) return n.error();
-      if (!n.value()) break;
+    while (c.Next()) {
       photo::ControlPoint p;
       p.point_id = c.NonEmpty("point_id");
       if (!ids.insert(p.point_id).second) return Error{path, c.line(), "point_id", "duplicate point '" + p.point_id + "'"};

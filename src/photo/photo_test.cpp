@@ -1,6 +1,7 @@
 // Tests of the photo module: ω-φ-κ, camera model, EO, calibration, georeferencing.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -137,42 +138,45 @@ TEST(Camera, ValidateNamesTheConstraint) {
   EXPECT_NE(why.find("boresight"), std::string::npos);
 }
 
-TEST(MappingFrame, TmAndConvergenceAgainstPyproj) {
-  std::ifstream f(std::string(DGPOS_SOURCE_DIR) + "/data/golden/photo/tm_pyproj.csv");
-  ASSERT_TRUE(f.good());
-  const MappingFrame m = MissionFrame(6.46 * kDeg);
+// Numeric rows of a golden CSV under data/golden/photo ('#' comments and the header skipped).
+std::vector<std::vector<double>> GoldenRows(const std::string& name, size_t ncols) {
+  std::ifstream f(std::string(DGPOS_SOURCE_DIR) + "/data/golden/photo/" + name);
+  EXPECT_TRUE(f.good()) << name;
+  std::vector<std::vector<double>> rows;
   std::string line;
-  int n = 0;
   while (std::getline(f, line)) {
-    if (line.empty() || line[0] == '#' || line[0] == 'l') continue;
+    if (line.empty() || line[0] == '#' || !(std::isdigit(line[0]) || line[0] == '-')) continue;
     std::replace(line.begin(), line.end(), ',', ' ');
     std::istringstream s(line);
-    double lat, lon, e, nn, g, gfd;
-    s >> lat >> lon >> e >> nn >> g >> gfd;
-    const auto p = m.Forward(lat * kDeg, lon * kDeg);
-    EXPECT_NEAR(p.easting, e, 1e-4) << line;
-    EXPECT_NEAR(p.northing, nn, 1e-4) << line;
-    const double gamma = m.Convergence(lat * kDeg, lon * kDeg);
-    EXPECT_NEAR(gamma, g * kDeg, 2e-9) << line;
-    EXPECT_NEAR(gamma, gfd * kDeg, 1e-7) << line;
-    ++n;
+    std::vector<double> v(ncols);
+    for (double& x : v) s >> x;
+    EXPECT_FALSE(s.fail()) << name << ": " << line;
+    rows.push_back(v);
   }
-  EXPECT_EQ(n, 8);
+  return rows;
+}
+
+TEST(MappingFrame, TmAndConvergenceAgainstPyproj) {
+  const MappingFrame m = MissionFrame(6.46 * kDeg);
+  const auto rows = GoldenRows("tm_pyproj.csv", 6);
+  for (const auto& v : rows) {
+    const double lat = v[0], lon = v[1];
+    const auto p = m.Forward(lat * kDeg, lon * kDeg);
+    EXPECT_NEAR(p.easting, v[2], 1e-4) << lat << " " << lon;
+    EXPECT_NEAR(p.northing, v[3], 1e-4) << lat << " " << lon;
+    const double gamma = m.Convergence(lat * kDeg, lon * kDeg);
+    EXPECT_NEAR(gamma, v[4] * kDeg, 2e-9) << lat << " " << lon;
+    EXPECT_NEAR(gamma, v[5] * kDeg, 1e-7) << lat << " " << lon;
+  }
+  EXPECT_EQ(rows.size(), 8u);
 }
 
 TEST(ExteriorOrientation, MatchesIndependentPyprojImplementation) {
   // scripts/oracles/photo_eo_pyproj.py re-implements eq. 2.1 + thesis 6.3 with numpy/pyproj.
-  std::ifstream f(std::string(DGPOS_SOURCE_DIR) + "/data/golden/photo/eo_pyproj.csv");
-  ASSERT_TRUE(f.good());
   const MappingFrame m = MissionFrame(6.46 * kDeg);
-  std::string line;
-  int n = 0;
-  while (std::getline(f, line)) {
-    if (line.empty() || line[0] == '#' || line[0] == 'l') continue;
-    std::replace(line.begin(), line.end(), ',', ' ');
-    std::istringstream s(line);
-    double v[18];
-    for (double& x : v) s >> x;
+  const auto rows = GoldenRows("eo_pyproj.csv", 18);
+  for (const auto& v : rows) {
+    const std::string line = std::to_string(v[0]) + " " + std::to_string(v[1]);
     TrajectoryRecord r;
     r.lat_rad = v[0] * kDeg, r.lon_rad = v[1] * kDeg, r.h_m = v[2];
     r.C_l_b = C_l_b_FromRollPitchHeading({v[3] * kDeg, v[4] * kDeg, v[5] * kDeg});
@@ -186,9 +190,8 @@ TEST(ExteriorOrientation, MatchesIndependentPyprojImplementation) {
     EXPECT_NEAR(WrapPi(eo.opk_m.omega - v[15] * kDeg), 0.0, 5e-9) << line;
     EXPECT_NEAR(eo.opk_m.phi - v[16] * kDeg, 0.0, 5e-9) << line;
     EXPECT_NEAR(WrapPi(eo.opk_m.kappa - v[17] * kDeg), 0.0, 5e-9) << line;
-    ++n;
   }
-  EXPECT_EQ(n, 5);
+  EXPECT_EQ(rows.size(), 5u);
 }
 
 TEST(MappingFrame, C_m_lRotatesTrueNorthByConvergence) {
