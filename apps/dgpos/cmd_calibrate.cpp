@@ -84,6 +84,8 @@ DGPOS_COMMAND("calibrate", "Boresight (eq. 6.1) and camera delay (scan, Fig. 6.5
     std::printf("lever-arm residual (body x, y, z) mean %.3f %.3f %.3f m, std %.3f %.3f %.3f m\n",
                 rep.lever_arm.mean_b_m.x(), rep.lever_arm.mean_b_m.y(), rep.lever_arm.mean_b_m.z(),
                 rep.lever_arm.std_b_m.x(), rep.lever_arm.std_b_m.y(), rep.lever_arm.std_b_m.z());
+    std::printf("positions imply a further delay of %.6f s (valid if the lever arm is right)\n",
+                rep.lever_arm.residual_delay_s);
     return 0;
   });
 });

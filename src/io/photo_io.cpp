@@ -552,6 +552,7 @@ Result<bool> WriteCalibJson(const std::string& path, const CalibrationReport& r)
                           {"mean_residual_body_m", {r.lever_arm.mean_b_m.x(), r.lever_arm.mean_b_m.y(), r.lever_arm.mean_b_m.z()}},
                           {"std_residual_body_m", {r.lever_arm.std_b_m.x(), r.lever_arm.std_b_m.y(), r.lever_arm.std_b_m.z()}},
                           {"mean_residual_enu_m", {r.lever_arm.mean_l_m.x(), r.lever_arm.mean_l_m.y(), r.lever_arm.mean_l_m.z()}},
+                          {"residual_delay_from_positions_s", r.lever_arm.residual_delay_s},
                           {"images", r.lever_arm.n}};
   j["crs"] = r.crs;
   return WriteText(path, j.dump(2) + "\n");

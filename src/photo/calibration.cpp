@@ -257,6 +257,7 @@ Result<DelayResult> CalibrateDelay(const Trajectory& traj, const std::vector<Ref
 Result<LeverArmCheck> CheckLeverArm(const Trajectory& traj, const std::vector<ReferencePair>& ref, const Camera& cam) {
   LeverArmCheck c;
   std::vector<Eigen::Vector3d> rb;
+  double rv = 0.0, vv = 0.0;
   const int64_t d = SecondsToNs(cam.delay_s);
   for (const auto& r : ref) {
     auto pose = InterpolatePose(traj, r.event.t + d);
@@ -272,7 +273,11 @@ Result<LeverArmCheck> CheckLeverArm(const Trajectory& traj, const std::vector<Re
     const Eigen::Vector3d res_e = r.reference.r_ec_e - pred;
     rb.push_back(C_e_b.transpose() * res_e);
     c.mean_l_m += C_e_l.transpose() * res_e;
+    const Eigen::Vector3d v_e = C_e_l * p.v_eb_l;
+    rv += res_e.dot(v_e);
+    vv += v_e.squaredNorm();
   }
+  c.residual_delay_s = vv > 0.0 ? rv / vv : 0.0;
   c.n = static_cast<int>(rb.size());
   if (c.n == 0) return Error{"", 0, "reference", "no reference images"};
   for (const auto& v : rb) c.mean_b_m += v;

@@ -382,6 +382,14 @@ TEST(Calibration, LeverArmResidualCheck) {
   const LeverArmCheck c = CheckLeverArm(b.traj, ref, wrong).value();
   EXPECT_LT((c.mean_b_m + Eigen::Vector3d(0.10, -0.05, 0.02)).norm(), 1e-6);
   EXPECT_LT(c.std_b_m.maxCoeff(), 1e-6);
+  // A 2 ms delay error shows in the positions as v * 2 ms (lever arm right).
+  Camera late = truth;
+  late.delay_s -= 0.002;
+  const LeverArmCheck d = CheckLeverArm(b.traj, ref, late).value();
+  EXPECT_NEAR(d.residual_delay_s, 0.002, 1e-5);
+  // ... and a lever-arm error along the flight (here -5 cm in y_b) looks like a delay of
+  // 5 cm / 70 m/s (the documented ambiguity at constant speed).
+  EXPECT_NEAR(c.residual_delay_s, 0.05 / 70.0, 1e-5);
 }
 
 TEST(Calibration, UnmatchedReferenceIsAnError) {

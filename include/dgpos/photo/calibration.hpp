@@ -89,6 +89,10 @@ struct LeverArmCheck {
   Eigen::Vector3d mean_b_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d std_b_m = Eigen::Vector3d::Zero();  ///< per-image scatter in b [m]
   Eigen::Vector3d mean_l_m = Eigen::Vector3d::Zero();  ///< mean residual in ENU [m]
+  /// Delay still implied by the positions, Σ res·v / Σ|v|² [s] (the residual is ≈ v δ for a
+  /// delay error δ): an independent check of the attitude-based delay, valid when the lever
+  /// arm is right (a lever-arm error along the flight looks the same at constant speed).
+  double residual_delay_s = 0.0;
   int n = 0;
 };
 
