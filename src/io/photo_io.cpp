@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -23,7 +24,10 @@ namespace {
 // A CSV with a header line naming the columns; '#' lines are comments, blank lines skipped.
 class HeaderCsv {
  public:
-  HeaderCsv(std::string path, std::string text) : path_(std::move(path)), text_(std::move(text)), cur_(text_) {}
+  // The text lives on the heap so the cursor's view survives moves of this object (a
+  // short std::string would keep its characters inside the object).
+  HeaderCsv(std::string path, std::string text)
+      : path_(std::move(path)), text_(std::make_unique<const std::string>(std::move(text))), cur_(*text_) {}
 
   /// Reads up to and including the header. `required` must all be present.
   Result<bool> Header(const std::vector<std::string>& required) {
@@ -45,16 +49,17 @@ class HeaderCsv {
     return Error{path_, 0, "", "no header line (file empty?)"};
   }
   bool Has(const std::string& c) const { return col_.count(c) > 0; }
-  /// Next data row; false at the end. Error for a wrong column count.
-  Result<bool> Next() {
+  /// Next data row; false at the end. Throws DataError for a wrong column count (callers run
+  /// inside Guard).
+  bool Next() {
     std::string_view line;
     while (cur_.Next(&line)) {
       const std::string_view t = Trim(line);
       if (t.empty() || t.front() == '#') continue;
       SplitExact(t, ',', &f_);
       if (f_.size() != ncols_)
-        return Error{path_, cur_.line_number(), "",
-                     "expected " + std::to_string(ncols_) + " columns as in the header, found " + std::to_string(f_.size())};
+        throw DataError(path_, cur_.line_number(), "",
+                        "expected " + std::to_string(ncols_) + " columns as in the header, found " + std::to_string(f_.size()));
       return true;
     }
     return false;
@@ -68,7 +73,7 @@ class HeaderCsv {
   }
   GpsTime Time(const std::string& week_col, const std::string& sow_col) const {
     const double w = Number(week_col), s = Number(sow_col);
-    if (w != std::floor(w) || w < 0 || w > 1e5) throw DataError(path_, line(), week_col, "not a GPS week number");
+    if (w != std::floor(w) || w < 0 || w > 9999) throw DataError(path_, line(), week_col, "not a GPS week number (0..9999)");
     if (s < 0 || s >= kSecPerWeek) throw DataError(path_, line(), sow_col, "seconds of week outside [0, 604800)");
     return GpsTime::FromWeekSow(static_cast<int>(w), s);
   }
@@ -82,7 +87,8 @@ class HeaderCsv {
   const std::vector<std::string>& comments() const { return comments_; }
 
  private:
-  std::string path_, text_;
+  std::string path_;
+  std::unique_ptr<const std::string> text_;
   LineCursor cur_;
   std::vector<std::string_view> f_;
   std::map<std::string, int> col_;
@@ -208,10 +214,7 @@ Result<std::vector<photo::CameraEvent>> ReadEvents(const std::string& path) {
     if (!h.ok()) return h.error();
     std::vector<photo::CameraEvent> ev;
     std::set<std::string> ids;
-    while (true) {
-      auto n = c.Next();
-      if (!n.ok()) return n.error();
-      if (!n.value()) break;
+    while (c.Next()) {
       photo::CameraEvent e{c.NonEmpty("photo_id"), c.Time("gps_week", "gps_sow")};
       if (!ids.insert(e.photo_id).second) return Error{path, c.line(), "photo_id", "duplicate photo_id '" + e.photo_id + "'"};
       if (!ev.empty() && e.t <= ev.back().t)
@@ -286,10 +289,7 @@ Result<EoFile> ReadEoCsv(const std::string& path) {
     bool sd = true;
     for (const char* k : {"sd_e_m", "sd_n_m", "sd_h_m", "sd_omega_deg", "sd_phi_deg", "sd_kappa_deg"}) sd = sd && c.Has(k);
     std::set<std::string> ids;
-    while (true) {
-      auto n = c.Next();
-      if (!n.ok()) return n.error();
-      if (!n.value()) break;
+    while (c.Next()) {
       ExteriorOrientation e;
       e.photo_id = c.NonEmpty("photo_id");
       if (!ids.insert(e.photo_id).second) return Error{path, c.line(), "photo_id", "duplicate photo_id '" + e.photo_id + "'"};
@@ -383,10 +383,7 @@ Result<std::vector<photo::ImagePoint>> ReadImagePoints(const std::string& path) 
     if (!h.ok()) return h.error();
     std::vector<photo::ImagePoint> out;
     std::set<std::pair<std::string, std::string>> seen;
-    while (true) {
-      auto n = c.Next();
-      if (!n.ok()) return n.error();
-      if (!n.value()) break;
+    while (c.Next()) {
       photo::ImagePoint p{c.NonEmpty("photo_id"), c.NonEmpty("point_id"),
                           Eigen::Vector2d(c.Number("x_mm") * 1e-3, c.Number("y_mm") * 1e-3)};
       if (p.xy_m.cwiseAbs().maxCoeff() > 1.0) return Error{path, c.line(), "x_mm", "image coordinate beyond 1000 mm"};
@@ -424,10 +421,7 @@ Result<std::vector<photo::ControlPoint>> ReadControlPoints(const std::string& pa
     if (!geo && !frame) return Error{path, 1, "easting_m", "grid coordinates need a mapping frame (--crs)"};
     std::vector<photo::ControlPoint> out;
     std::set<std::string> ids;
-    while (true) {
-      auto n = c.Next();
-      if (!n.ok()) return n.error();
-      if (!n.value()) break;
+    while (c.Next()) {
       photo::ControlPoint p;
       p.point_id = c.NonEmpty("point_id");
       if (!ids.insert(p.point_id).second) return Error{path, c.line(), "point_id", "duplicate point '" + p.point_id + "'"};
@@ -558,6 +552,7 @@ Result<bool> WriteCalibJson(const std::string& path, const CalibrationReport& r)
                           {"mean_residual_body_m", {r.lever_arm.mean_b_m.x(), r.lever_arm.mean_b_m.y(), r.lever_arm.mean_b_m.z()}},
                           {"std_residual_body_m", {r.lever_arm.std_b_m.x(), r.lever_arm.std_b_m.y(), r.lever_arm.std_b_m.z()}},
                           {"mean_residual_enu_m", {r.lever_arm.mean_l_m.x(), r.lever_arm.mean_l_m.y(), r.lever_arm.mean_l_m.z()}},
+                          {"residual_delay_from_positions_s", r.lever_arm.residual_delay_s},
                           {"images", r.lever_arm.n}};
   j["crs"] = r.crs;
   return WriteText(path, j.dump(2) + "\n");

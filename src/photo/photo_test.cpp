@@ -1,6 +1,7 @@
 // Tests of the photo module: ω-φ-κ, camera model, EO, calibration, georeferencing.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -137,27 +138,60 @@ TEST(Camera, ValidateNamesTheConstraint) {
   EXPECT_NE(why.find("boresight"), std::string::npos);
 }
 
-TEST(MappingFrame, TmAndConvergenceAgainstPyproj) {
-  std::ifstream f(std::string(DGPOS_SOURCE_DIR) + "/data/golden/photo/tm_pyproj.csv");
-  ASSERT_TRUE(f.good());
-  const MappingFrame m = MissionFrame(6.46 * kDeg);
+// Numeric rows of a golden CSV under data/golden/photo ('#' comments and the header skipped).
+std::vector<std::vector<double>> GoldenRows(const std::string& name, size_t ncols) {
+  std::ifstream f(std::string(DGPOS_SOURCE_DIR) + "/data/golden/photo/" + name);
+  EXPECT_TRUE(f.good()) << name;
+  std::vector<std::vector<double>> rows;
   std::string line;
-  int n = 0;
   while (std::getline(f, line)) {
-    if (line.empty() || line[0] == '#' || line[0] == 'l') continue;
+    if (line.empty() || line[0] == '#' || !(std::isdigit(line[0]) || line[0] == '-')) continue;
     std::replace(line.begin(), line.end(), ',', ' ');
     std::istringstream s(line);
-    double lat, lon, e, nn, g, gfd;
-    s >> lat >> lon >> e >> nn >> g >> gfd;
-    const auto p = m.Forward(lat * kDeg, lon * kDeg);
-    EXPECT_NEAR(p.easting, e, 1e-4) << line;
-    EXPECT_NEAR(p.northing, nn, 1e-4) << line;
-    const double gamma = m.Convergence(lat * kDeg, lon * kDeg);
-    EXPECT_NEAR(gamma, g * kDeg, 2e-9) << line;
-    EXPECT_NEAR(gamma, gfd * kDeg, 1e-7) << line;
-    ++n;
+    std::vector<double> v(ncols);
+    for (double& x : v) s >> x;
+    EXPECT_FALSE(s.fail()) << name << ": " << line;
+    rows.push_back(v);
   }
-  EXPECT_EQ(n, 8);
+  return rows;
+}
+
+TEST(MappingFrame, TmAndConvergenceAgainstPyproj) {
+  const MappingFrame m = MissionFrame(6.46 * kDeg);
+  const auto rows = GoldenRows("tm_pyproj.csv", 6);
+  for (const auto& v : rows) {
+    const double lat = v[0], lon = v[1];
+    const auto p = m.Forward(lat * kDeg, lon * kDeg);
+    EXPECT_NEAR(p.easting, v[2], 1e-4) << lat << " " << lon;
+    EXPECT_NEAR(p.northing, v[3], 1e-4) << lat << " " << lon;
+    const double gamma = m.Convergence(lat * kDeg, lon * kDeg);
+    EXPECT_NEAR(gamma, v[4] * kDeg, 2e-9) << lat << " " << lon;
+    EXPECT_NEAR(gamma, v[5] * kDeg, 1e-7) << lat << " " << lon;
+  }
+  EXPECT_EQ(rows.size(), 8u);
+}
+
+TEST(ExteriorOrientation, MatchesIndependentPyprojImplementation) {
+  // scripts/oracles/photo_eo_pyproj.py re-implements eq. 2.1 + thesis 6.3 with numpy/pyproj.
+  const MappingFrame m = MissionFrame(6.46 * kDeg);
+  const auto rows = GoldenRows("eo_pyproj.csv", 18);
+  for (const auto& v : rows) {
+    const std::string line = std::to_string(v[0]) + " " + std::to_string(v[1]);
+    TrajectoryRecord r;
+    r.lat_rad = v[0] * kDeg, r.lon_rad = v[1] * kDeg, r.h_m = v[2];
+    r.C_l_b = C_l_b_FromRollPitchHeading({v[3] * kDeg, v[4] * kDeg, v[5] * kDeg});
+    Camera cam;
+    cam.l_bc_b = {v[6], v[7], v[8]};
+    cam.boresight = {v[9] * kDeg, v[10] * kDeg, v[11] * kDeg};
+    const ExteriorOrientation eo = EoFromPose(r, cam, m);
+    EXPECT_NEAR(eo.easting_m, v[12], 1e-4) << line;
+    EXPECT_NEAR(eo.northing_m, v[13], 1e-4) << line;
+    EXPECT_NEAR(eo.h_m, v[14], 1e-5) << line;
+    EXPECT_NEAR(WrapPi(eo.opk_m.omega - v[15] * kDeg), 0.0, 5e-9) << line;
+    EXPECT_NEAR(eo.opk_m.phi - v[16] * kDeg, 0.0, 5e-9) << line;
+    EXPECT_NEAR(WrapPi(eo.opk_m.kappa - v[17] * kDeg), 0.0, 5e-9) << line;
+  }
+  EXPECT_EQ(rows.size(), 5u);
 }
 
 TEST(MappingFrame, C_m_lRotatesTrueNorthByConvergence) {
@@ -348,6 +382,14 @@ TEST(Calibration, LeverArmResidualCheck) {
   const LeverArmCheck c = CheckLeverArm(b.traj, ref, wrong).value();
   EXPECT_LT((c.mean_b_m + Eigen::Vector3d(0.10, -0.05, 0.02)).norm(), 1e-6);
   EXPECT_LT(c.std_b_m.maxCoeff(), 1e-6);
+  // A 2 ms delay error shows in the positions as v * 2 ms (lever arm right).
+  Camera late = truth;
+  late.delay_s -= 0.002;
+  const LeverArmCheck d = CheckLeverArm(b.traj, ref, late).value();
+  EXPECT_NEAR(d.residual_delay_s, 0.002, 1e-5);
+  // ... and a lever-arm error along the flight (here -5 cm in y_b) looks like a delay of
+  // 5 cm / 70 m/s (the documented ambiguity at constant speed).
+  EXPECT_NEAR(c.residual_delay_s, 0.05 / 70.0, 1e-5);
 }
 
 TEST(Calibration, UnmatchedReferenceIsAnError) {
