@@ -141,7 +141,7 @@ DGPOS_COMMAND("simulate-block", "Simulate a photogrammetric block (events, refer
     j["images"] = b.events.size();
     j["image_points"] = b.image_points.size();
     j["strips_sow"] = nlohmann::json::array();
-    for (const auto& s : b.strips) j["strips_sow"].push_back({s.begin.Sow(), s.end.Sow()});
+    for (const auto& s : b.strips) j["strips_sow"].push_back({s.start.Sow(), s.end.Sow()});
     io::WriteFileAtomic(d + "sim_truth.json", j.dump(2) + "\n").value();
     spdlog::info("simulate-block: {} strips, {} images, {} points ({} measurements), ground {:.1f} m -> {}", b.strips.size(),
                  b.events.size(), b.points.size(), b.image_points.size(), b.ground_height_m, o->out);
