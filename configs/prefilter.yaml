@@ -17,6 +17,9 @@ prefilter:
   dither:
     enabled: false        # RLG dither-spike removal before the low-pass (method "dither": only this)
     static_s: 0           # leading static span for the spike windows [s]; 0 = whole record
+    mode: fft             # fft (thesis 3.1 spike clipping) | notch (adaptive notch at the strongest spike)
+    notch_rho: 0.98       # notch pole radius (bandwidth ~ (1 - rho) fs / pi)
+    notch_mu: 0.002       # notch adaptation gain (0 = fixed at the detected frequency)
     slice: 8192           # FFT slice [samples]
     k_sigma: 3.0          # spikes: amplitude above m + k sigma (m, sigma without the top 10 %)
     exclude_top: 0.10

@@ -60,6 +60,9 @@ bool PrefilterOptions::Validate(std::string* why) const {
   if (quantity != "increments" && quantity != "rates") return *why = "quantity must be increments|rates", false;
   if (!(gap_factor > 1)) return *why = "gap_factor must be > 1", false;
   if (!(dither_static_s >= 0)) return *why = "dither.static_s must be >= 0", false;
+  if (dither_mode != "fft" && dither_mode != "notch") return *why = "dither.mode must be fft|notch", false;
+  if (!(notch_opt.rho > 0 && notch_opt.rho < 1)) return *why = "dither.notch_rho must lie in (0, 1)", false;
+  if (!(notch_opt.mu >= 0 && notch_opt.mu < 1)) return *why = "dither.notch_mu must lie in [0, 1)", false;
   if (!dither_opt.Validate(why)) return false;
   if (wavelet::ParseDaubechies(wavelet) == 0) return *why = "denoise.wavelet '" + wavelet + "' is not db1..db20 / orderT", false;
   if (wavelet::ParseDaubechies(noise_wavelet) == 0) return *why = "noise.wavelet '" + noise_wavelet + "' is not db1..db20", false;
@@ -91,6 +94,9 @@ PrefilterOptions PrefilterOptions::FromConfig(const io::Config& cfg, const std::
   o.gap_factor = cfg.GetDouble(p + "gap_factor", o.gap_factor);
   o.dither = cfg.GetBool(p + "dither.enabled", o.dither);
   o.dither_static_s = cfg.GetDouble(p + "dither.static_s", o.dither_static_s);
+  o.dither_mode = cfg.GetString(p + "dither.mode", o.dither_mode);
+  o.notch_opt.rho = cfg.GetDouble(p + "dither.notch_rho", o.notch_opt.rho);
+  o.notch_opt.mu = cfg.GetDouble(p + "dither.notch_mu", o.notch_opt.mu);
   o.dither_opt.slice = cfg.GetInt(p + "dither.slice", o.dither_opt.slice);
   o.dither_opt.k_sigma = cfg.GetDouble(p + "dither.k_sigma", o.dither_opt.k_sigma);
   o.dither_opt.exclude_top = cfg.GetDouble(p + "dither.exclude_top", o.dither_opt.exclude_top);
@@ -199,7 +205,24 @@ PrefilterResult RunPrefilter(const ImuSeries& in, const PrefilterOptions& opt, c
           size_t ns = len;
           if (opt.dither_static_s > 0) ns = std::min(len, static_cast<size_t>(opt.dither_static_s * fs));
           const std::vector<double> stat(y.begin(), y.begin() + ns);
-          y = signal::RemoveDitherSpikes(y, fs, signal::FindSpikeBins(stat, fs, opt.dither_opt), opt.dither_opt);
+          const std::vector<char> mask = signal::FindSpikeBins(stat, fs, opt.dither_opt);
+          if (opt.dither_mode == "fft") {
+            y = signal::RemoveDitherSpikes(y, fs, mask, opt.dither_opt);
+          } else {
+            // Strongest flagged bin of the static span starts the notch.
+            const size_t L = std::min(static_cast<size_t>(opt.dither_opt.slice), stat.size());
+            const signal::Spectrum a = signal::AmplitudeSpectrum(std::vector<double>(stat.begin(), stat.begin() + L), fs);
+            size_t kbest = 0;
+            for (size_t k = 1; k < mask.size() && k < a.value.size(); ++k)
+              if (mask[k] && (kbest == 0 || a.value[k] > a.value[kbest])) kbest = k;
+            if (kbest > 0) {
+              signal::NotchOptions no = opt.notch_opt;
+              no.f0_hz = a.f_hz[kbest];
+              y = signal::AdaptiveNotch(y, fs, no).y;
+              if (c == 0 || c == 3)
+                rep.notes.push_back(cr.name + ": adaptive notch started at " + std::to_string(no.f0_hz) + " Hz");
+            }
+          }
         }
         const std::vector<double> raw_clean = y;  // dither-free, not low-passed: noise estimation
         if (fir) {

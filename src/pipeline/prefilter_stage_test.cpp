@@ -173,5 +173,18 @@ TEST(Prefilter, DitherSpikesRemoved) {
   EXPECT_NEAR(BandRatio(gx, 0.0, 4.0), 1.0, 1e-3);
 }
 
+TEST(Prefilter, AdaptiveNotchRemovesTheDitherLine) {
+  ImuSeries in = Synthetic(64 * 400);
+  PrefilterOptions o;
+  o.method = "dither";
+  o.dither_mode = "notch";
+  o.dither_opt.min_hz = 10.0;
+  const PrefilterResult r = RunPrefilter(in, o);
+  const ChannelReport& gx = r.report.channels[0];
+  EXPECT_LT(BandRatio(gx, 19.5, 20.5), 0.05);
+  EXPECT_NEAR(BandRatio(gx, 0.0, 4.0), 1.0, 1e-3);
+  EXPECT_FALSE(r.report.notes.empty());
+}
+
 }  // namespace
 }  // namespace dgpos::pipeline

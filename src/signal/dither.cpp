@@ -96,12 +96,12 @@ NotchResult AdaptiveNotch(const std::vector<double>& x, double fs_hz, const Notc
   r.y.resize(x.size());
   r.f0_hz.resize(x.size());
   double a = -2.0 * std::cos(2.0 * kPi * opt.f0_hz / fs_hz);
-  const double rho = opt.rho, rho2 = rho * rho;
+  const double rho2 = opt.rho * opt.rho, g = 0.5 * (1.0 + rho2);
   double x1 = 0, x2 = 0, e1 = 0, e2 = 0, s1 = 0, s2 = 0, power = 1e-30;
   for (size_t n = 0; n < x.size(); ++n) {
-    const double e = x[n] + a * x1 + x2 - rho * a * e1 - rho2 * e2;
-    // de/da, neglecting the dependence of past a (standard recursive-prediction-error form).
-    const double s = x1 - rho * e1 - rho * a * s1 - rho2 * s2;
+    const double e = g * (x[n] + a * x1 + x2) - g * a * e1 - rho2 * e2;
+    // de/da, neglecting the dependence of past a (recursive-prediction-error form).
+    const double s = g * x1 - g * e1 - g * a * s1 - rho2 * s2;
     power = 0.99 * power + 0.01 * s * s;
     a -= opt.mu * e * s / (power + 1e-300);
     a = std::clamp(a, -1.999999, 1.999999);

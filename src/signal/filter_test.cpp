@@ -186,6 +186,8 @@ TEST(Dither, AdaptiveNotchTracksAndRemovesALine) {
   std::normal_distribution<double> nd(0.0, 0.01);
   std::vector<double> x(40000);
   for (size_t i = 0; i < x.size(); ++i) x[i] = std::sin(2 * M_PI * 23.7 * i / fs) + nd(rng);
+  std::vector<double> slow(x.size());  // a 0.5 Hz motion must pass with unit gain
+  for (size_t i = 0; i < x.size(); ++i) slow[i] = x[i] + 0.3 * std::sin(2 * M_PI * 0.5 * i / fs);
   NotchOptions opt;
   opt.f0_hz = 22.0;  // start 1.7 Hz off
   std::string why;
@@ -195,6 +197,13 @@ TEST(Dither, AdaptiveNotchTracksAndRemovesALine) {
   double p = 0;
   for (size_t i = 30000; i < x.size(); ++i) p += r.y[i] * r.y[i];
   EXPECT_LT(std::sqrt(p / 10000), 0.02);  // the unit line is gone (noise 0.01 remains)
+  const NotchResult rs = AdaptiveNotch(slow, fs, opt);
+  double e = 0;
+  for (size_t i = 30000; i < x.size(); ++i) {
+    const double motion = 0.3 * std::sin(2 * M_PI * 0.5 * i / fs);
+    e += (rs.y[i] - motion) * (rs.y[i] - motion);
+  }
+  EXPECT_LT(std::sqrt(e / 10000), 0.02);  // motion through at unit gain, line removed
 }
 
 TEST(Kasdin, FilterRecursionAndSpectralSlope) {

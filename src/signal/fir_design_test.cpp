@@ -65,7 +65,7 @@ TEST(FirDesign, KaiserDesignMeetsItsSpec) {
 
 TEST(FirDesign, RemezEqualsScipy) {
   auto g = ReadGolden(GoldenPath("signal/remez.txt"));
-  for (const char* name : {"low121", "low121w", "low31", "low61", "band45"}) {
+  for (const char* name : {"low121", "low121w", "low31", "low61", "band45", "low32"}) {
     const auto& s = g.at(std::string("remez_") + name + "_spec");
     const int n = static_cast<int>(s[0]);
     const double fs = s[1];

@@ -46,7 +46,12 @@ struct PrefilterOptions {
 
   bool dither = false;          ///< remove dither spikes before the low-pass
   double dither_static_s = 0.0; ///< leading static span for the spike windows [s] (0 = whole)
+  /// "fft": spike clipping on FFT slices (thesis 3.1); "notch": the adaptive notch the thesis
+  /// recommends, started at the strongest spike of the static span (causal; the phase is
+  /// disturbed only within the notch bandwidth ~(1 - rho) fs / pi around the line).
+  std::string dither_mode = "fft";
   signal::DitherOptions dither_opt;
+  signal::NotchOptions notch_opt;  ///< f0_hz is found from the data
 
   bool denoise = false;         ///< wavelet de-noising after the low-pass
   std::string wavelet = "db10";

@@ -29,9 +29,10 @@ std::vector<char> FindSpikeBins(const std::vector<double>& static_x, double fs_h
 std::vector<double> RemoveDitherSpikes(const std::vector<double>& x, double fs_hz, const std::vector<char>& mask,
                                        const DitherOptions& opt);
 
-/// Adaptive second-order notch (constrained poles, Nehorai 1985):
-/// H(z) = (1 + a z^-1 + z^-2) / (1 + rho a z^-1 + rho^2 z^-2), a = -2 cos(2 pi f0 / fs),
-/// f0 tracked by a normalised gradient step on the output power.
+/// Adaptive second-order notch (zeros on the unit circle, Nehorai 1985), normalised to unit
+/// gain at DC and Nyquist: H(z) = g (1 + a z^-1 + z^-2) / (1 + g a z^-1 + rho^2 z^-2),
+/// g = (1 + rho^2) / 2, a = -2 cos(2 pi f0 / fs); f0 tracked by a normalised gradient step on
+/// the output power.
 struct NotchOptions {
   double f0_hz = 0.0;   ///< initial notch frequency [Hz] (e.g. the strongest spike bin)
   double rho = 0.98;    ///< pole radius (notch bandwidth ~ (1 - rho) fs / pi)
