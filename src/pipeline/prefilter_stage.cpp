@@ -116,7 +116,11 @@ PrefilterOptions PrefilterOptions::FromConfig(const io::Config& cfg, const std::
   o.noise_step = cfg.GetInt(p + "noise.step", o.noise_step);
   o.spectrum_nperseg = cfg.GetInt(p + "spectrum_nperseg", o.spectrum_nperseg);
   std::string why;
-  if (!o.Validate(&why)) cfg.Fail(p + "method", why);
+  if (!o.Validate(&why)) {
+    // Every Validate message starts with the key it is about (e.g. "order must be even").
+    const std::string key = p + why.substr(0, why.find_first_of(" '"));
+    cfg.Fail(cfg.Has(key) ? key : p + "method", why);
+  }
   return o;
 }
 
