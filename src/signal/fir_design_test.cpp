@@ -74,7 +74,7 @@ TEST(FirDesign, RemezEqualsScipy) {
     std::vector<double> des(s.begin() + 2 + 2 * nb, s.begin() + 2 + 3 * nb);
     std::vector<double> w(s.begin() + 2 + 3 * nb, s.end());
     const auto h = Remez(n, bands, des, w, fs);
-    EXPECT_LT(MaxAbsDiff(h, g.at(std::string("remez_") + name)), 1e-8) << name;
+    EXPECT_LT(MaxAbsDiff(h, g.at(std::string("remez_") + name)), 1e-12) << name;  // measured <= 2.2e-14
   }
 }
 
@@ -98,7 +98,7 @@ TEST(FirDesign, FirlsEqualsScipy) {
     std::vector<double> bands(s.begin() + 2, s.begin() + 2 + 2 * nb);
     std::vector<double> des(s.begin() + 2 + 2 * nb, s.begin() + 2 + 4 * nb);
     std::vector<double> w(s.begin() + 2 + 4 * nb, s.end());
-    EXPECT_LT(MaxAbsDiff(Firls(n, bands, des, w, fs), g.at(std::string("firls_") + name)), 1e-10) << name;
+    EXPECT_LT(MaxAbsDiff(Firls(n, bands, des, w, fs), g.at(std::string("firls_") + name)), 1e-12) << name;
   }
 }
 

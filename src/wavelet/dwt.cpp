@@ -94,11 +94,9 @@ std::vector<double> Idwt(const std::vector<double>& a, const std::vector<double>
   const long long F = w.taps();
   const long long K = static_cast<long long>(a.size());
   const long long Q = F / 2;  // taps per polyphase component
-  // Polyphase synthesis filters: output m = 2p + r uses a[p + q], d[p + q] with
-  // rec[F - 2 + r - 2q] (symmetric: the transpose of out[k] = sum_j f[j] x[2k + 1 - j]).
   if (mode == Boundary::kPeriodization) {
-    // Transpose of the periodic analysis x[2k + F/2 - j]: output m takes k with
-    // 2k = m - F/2 + j (mod n), i.e. j = 2(k - p') + r' for m - F/2 + ... ; done by gathering.
+    // Transpose of the periodic analysis c[k] = sum_j f[j] x[(2k + F/2 - j) mod n]: output m
+    // gathers the k with 2k = m - F/2 + j (mod n), i.e. the taps j of the right parity.
     const long long n = 2 * K;
     std::vector<double> x(static_cast<size_t>(n), 0.0);
     const long long off = F / 2;
@@ -116,6 +114,8 @@ std::vector<double> Idwt(const std::vector<double>& a, const std::vector<double>
     }
     return x;
   }
+  // Symmetric: the transpose of c[k] = sum_j f[j] x[2k + 1 - j] in polyphase form: output
+  // m = 2p + r uses a[p + q], d[p + q] with rec[F - 2 + r - 2q], q = 0 .. F/2 - 1.
   const long long n = 2 * K - F + 2;
   if (n <= 0) throw std::invalid_argument("idwt: too few coefficients for this wavelet");
   std::vector<double> le(Q), he(Q), lo(Q), ho(Q);  // even / odd outputs
