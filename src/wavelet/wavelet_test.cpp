@@ -21,17 +21,17 @@ using testing::GoldenPath;
 using testing::MaxAbsDiff;
 using testing::ReadGolden;
 
-TEST(Daubechies, EqualsPywtTo1e12ForDb1ToDb20) {
+TEST(Daubechies, EqualsPywtForDb1ToDb20) {  // measured <= 2.8e-16 (db20)
   auto g = ReadGolden(GoldenPath("wavelet/daubechies.txt"));
   ASSERT_FALSE(g.empty());
   for (int N = 1; N <= 20; ++N) {
     const FilterBank w = Daubechies(N);
     const std::string p = "db" + std::to_string(N) + "_";
     EXPECT_EQ(w.taps(), 2 * N);
-    EXPECT_LT(MaxAbsDiff(w.dec_lo, g.at(p + "dec_lo")), 1e-12) << N;
-    EXPECT_LT(MaxAbsDiff(w.dec_hi, g.at(p + "dec_hi")), 1e-12) << N;
-    EXPECT_LT(MaxAbsDiff(w.rec_lo, g.at(p + "rec_lo")), 1e-12) << N;
-    EXPECT_LT(MaxAbsDiff(w.rec_hi, g.at(p + "rec_hi")), 1e-12) << N;
+    EXPECT_LT(MaxAbsDiff(w.dec_lo, g.at(p + "dec_lo")), 1e-14) << N;
+    EXPECT_LT(MaxAbsDiff(w.dec_hi, g.at(p + "dec_hi")), 1e-14) << N;
+    EXPECT_LT(MaxAbsDiff(w.rec_lo, g.at(p + "rec_lo")), 1e-14) << N;
+    EXPECT_LT(MaxAbsDiff(w.rec_hi, g.at(p + "rec_hi")), 1e-14) << N;
   }
 }
 

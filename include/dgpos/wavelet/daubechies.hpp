@@ -19,7 +19,7 @@ struct FilterBank {
 
 /// Daubechies dbN, N in 1..20: zeros of P(y) = sum_{k<N} C(N-1+k, k) y^k (companion matrix,
 /// then Newton-polished in long double), the roots inside the unit circle kept (minimum
-/// phase), the product expanded in long double. Agrees with pywt.Wavelet('dbN') to 1e-12.
+/// phase), the product expanded in long double. Agrees with pywt.Wavelet('dbN') to 2.8e-16.
 FilterBank Daubechies(int N);
 
 /// Parse "dbN" (PyWavelets, 1 <= N <= 20), "haar" (= db1) or "orderT" / "dT-taps" style
