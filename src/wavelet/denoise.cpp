@@ -60,9 +60,10 @@ void SortNonNegative(std::vector<double>* v) {
 
 double UniversalThreshold(size_t n) { return n > 1 ? std::sqrt(2.0 * std::log(static_cast<double>(n))) : 0.0; }
 
-double SureThreshold(const std::vector<double>& x) {
+namespace {
+// Reference algorithm: sort |x|, scan the candidates in ascending order.
+double SureThresholdSorted(const std::vector<double>& x) {
   const size_t n = x.size();
-  if (n == 0) return 0.0;
   const double lam = UniversalThreshold(n);
   std::vector<double> a(n);
   for (size_t i = 0; i < n; ++i) a[i] = std::abs(x[i]);
@@ -87,6 +88,96 @@ double SureThreshold(const std::vector<double>& x) {
   }
   const double v = static_cast<double>(n) - 2.0 * i + S + (n - i) * lam * lam;
   if (v < best) best_t = lam;
+  return best_t;
+}
+}  // namespace
+
+// Long bands: bucket |x| <= lambda into B equal bins (monotone, so bins are ordered and ties
+// share a bin). SURE is evaluated exactly at each bin's largest value (counts and sums up to
+// that bin are exact), and a lower bound per bin, n - 2 C_b + S_{b-1} + (n - C_b) min_b^2,
+// prunes the bins that cannot hold a better candidate; only the remaining bins are sorted
+// and scanned. Same minimiser as the full sort, O(n) plus a few small sorts.
+double SureThreshold(const std::vector<double>& x) {
+  const size_t n = x.size();
+  if (n == 0) return 0.0;
+  if (n < 8192) return SureThresholdSorted(x);
+  const double lam = UniversalThreshold(n);
+  const double nn = static_cast<double>(n);
+  const size_t B = n / 32;
+  std::vector<uint32_t> bin(n);
+  std::vector<size_t> cnt(B, 0);
+  std::vector<double> sq(B, 0.0), mn(B, lam), mx(B, 0.0);
+  size_t zeros = 0;
+  const uint32_t kOut = 0xFFFFFFFFu;
+  for (size_t i = 0; i < n; ++i) {
+    const double a = std::abs(x[i]);
+    if (a == 0.0 || a > lam) {
+      zeros += a == 0.0;
+      bin[i] = kOut;
+      continue;
+    }
+    const size_t b = std::min(B - 1, static_cast<size_t>(a / lam * static_cast<double>(B)));
+    bin[i] = static_cast<uint32_t>(b);
+    ++cnt[b];
+    sq[b] += a * a;
+    mn[b] = std::min(mn[b], a);
+    mx[b] = std::max(mx[b], a);
+  }
+  std::vector<size_t> C(B);      // values <= the end of bin b (zeros included)
+  std::vector<double> Sb(B);     // their sum of squares
+  size_t c = zeros;
+  double S = 0;
+  double best = nn - 2.0 * zeros, best_t = 0.0;
+  for (size_t b = 0; b < B; ++b) {
+    c += cnt[b];
+    S += sq[b];
+    C[b] = c;
+    Sb[b] = S;
+    if (cnt[b] == 0) continue;
+    const double v = nn - 2.0 * c + S + (nn - c) * mx[b] * mx[b];
+    if (v < best || (v == best && mx[b] < best_t)) {
+      best = v;
+      best_t = mx[b];
+    }
+  }
+  {
+    const double v = nn - 2.0 * c + S + (nn - c) * lam * lam;
+    if (v < best) {
+      best = v;
+      best_t = lam;
+    }
+  }
+  const double margin = 1e-9 * nn;  // rounding of the cumulative sums
+  std::vector<char> open(B, 0);
+  std::vector<std::vector<double>> vals(B);
+  for (size_t b = 0; b < B; ++b) {
+    if (cnt[b] < 2) continue;  // a single value is its bin's maximum: already exact
+    const double s_before = b ? Sb[b - 1] : 0.0;
+    const double lb = nn - 2.0 * C[b] + s_before + (nn - C[b]) * mn[b] * mn[b];
+    if (lb <= best + margin) open[b] = 1;
+  }
+  for (size_t i = 0; i < n; ++i)
+    if (bin[i] != kOut && open[bin[i]]) vals[bin[i]].push_back(std::abs(x[i]));
+  for (size_t b = 0; b < B; ++b) {
+    if (!open[b]) continue;
+    std::vector<double>& v = vals[b];
+    std::sort(v.begin(), v.end());
+    size_t cc = (b ? C[b - 1] : zeros);
+    double ss = b ? Sb[b - 1] : 0.0;
+    for (size_t i = 0; i < v.size();) {
+      const double t = v[i];
+      while (i < v.size() && v[i] == t) {
+        ss += t * t;
+        ++cc;
+        ++i;
+      }
+      const double r = nn - 2.0 * cc + ss + (nn - cc) * t * t;
+      if (r < best || (r == best && t < best_t)) {
+        best = r;
+        best_t = t;
+      }
+    }
+  }
   return best_t;
 }
 

@@ -137,6 +137,41 @@ TEST(Sure, EqualsBruteForceMinimisation) {
   EXPECT_DOUBLE_EQ(HybridThreshold(z), UniversalThreshold(4096));
 }
 
+TEST(Sure, LongBandsEqualTheFullSort) {
+  // Bands >= 8192 use bucket pruning: the same minimiser as sorting everything.
+  std::mt19937_64 rng(31);
+  std::normal_distribution<double> nd;
+  auto reference = [](const std::vector<double>& x) {
+    std::vector<double> a;
+    for (double v : x) a.push_back(std::abs(v));
+    std::sort(a.begin(), a.end());
+    const double n = static_cast<double>(a.size()), lam = UniversalThreshold(a.size());
+    size_t i = 0;
+    while (i < a.size() && a[i] == 0.0) ++i;
+    double S = 0, best = n - 2.0 * i, bt = 0;
+    while (i < a.size() && a[i] <= lam) {
+      const double t = a[i];
+      while (i < a.size() && a[i] == t) S += t * t, ++i;
+      const double v = n - 2.0 * i + S + (n - i) * t * t;
+      if (v < best) best = v, bt = t;
+    }
+    if (n - 2.0 * i + S + (n - i) * lam * lam < best) bt = lam;
+    return bt;
+  };
+  for (int trial = 0; trial < 8; ++trial) {
+    const size_t n = (8192u << (trial % 4)) + 17 * trial;
+    std::vector<double> x(n);
+    for (size_t i = 0; i < n; ++i) {
+      x[i] = nd(rng);
+      if (trial % 2) x[i] += (i % 11 == 0) ? 3.0 + trial : 0.0;  // sparse signal
+      if (trial >= 6) x[i] = std::round(x[i] * 20) / 20;         // many ties and zeros
+    }
+    const double t = SureThreshold(x), r = reference(x);
+    EXPECT_NEAR(Sure(x, t), Sure(x, r), 1e-8 * n) << trial;
+    EXPECT_DOUBLE_EQ(t, r) << trial;
+  }
+}
+
 TEST(Threshold, SoftAndHard) {
   std::vector<double> y{-3.0, -1.0, 0.5, 2.0};
   auto s = y, h = y;
