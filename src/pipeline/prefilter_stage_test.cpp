@@ -60,6 +60,29 @@ TEST(Prefilter, EveryMethodNameIsAccepted) {
   EXPECT_EQ(PrefilterMethods().size(), 11u);
 }
 
+TEST(Prefilter, ConfigReadsKeysAndRefusesUnknownOnes) {
+  auto c = io::Config::FromString("prefilter:\n  method: remez\n  order: 60\n  weights: [1, 20]\n"
+                                  "  denoise:\n    levels: 4\n    threshold: hybrid\n",
+                                  "test.yaml");
+  ASSERT_TRUE(c.ok());
+  const PrefilterOptions o = PrefilterOptions::FromConfig(c.value());
+  EXPECT_EQ(o.method, "remez");
+  EXPECT_EQ(o.order, 60);
+  EXPECT_EQ(o.stop_weight, 20.0);
+  EXPECT_EQ(o.levels, 4);
+  EXPECT_EQ(o.threshold, wavelet::ThresholdRule::kHybrid);
+  auto bad = io::Config::FromString("prefilter:\n  cutof_hz: 8\n", "bad.yaml");
+  ASSERT_TRUE(bad.ok());
+  try {
+    PrefilterOptions::FromConfig(bad.value());
+    ADD_FAILURE() << "unknown key accepted";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("prefilter.cutof_hz"), std::string::npos) << e.what();
+  }
+  auto odd = io::Config::FromString("prefilter:\n  order: 121\n", "odd.yaml");
+  EXPECT_THROW(PrefilterOptions::FromConfig(odd.value()), DataError);
+}
+
 TEST(Prefilter, LowPassMethodsRemoveTheStopBandAndKeepThePassBand) {
   const ImuSeries in = Synthetic(64 * 300);
   for (const std::string m : {"bartlett", "hann", "hamming", "blackman", "kaiser", "remez", "ls", "butterworth"}) {
