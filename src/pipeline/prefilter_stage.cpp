@@ -308,7 +308,9 @@ PrefilterResult RunPrefilter(const ImuSeries& in, const PrefilterOptions& opt, c
                     cr.window_t_s.push_back(SecondsBetween(tags[b + we.start], tags[0]) + 0.5 * mo.window * dt_nom);
                     cr.window_models.push_back(we.model);
                   }
-                } catch (const std::invalid_argument&) {
+                } catch (const std::invalid_argument& ex) {
+                  rep.notes.push_back(cr.name + " segment " + std::to_string(s) + ": no moving-window noise estimates (" +
+                                      ex.what() + ")");
                 }
               }
             }
