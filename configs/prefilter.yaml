@@ -31,6 +31,7 @@ prefilter:
     threshold: sure       # sure | hybrid | universal
     hard: false           # hard instead of soft thresholding
     boundary: symmetric   # symmetric | periodization
+    relowpass: true       # low-pass again after thresholding (removes its alias leakage above the cut-off)
   noise:                  # 1/f^gamma + white model (eq. 4.10), EM on high-passed raw data
     wavelet: db6
     highpass_hz: 2.0      # high-pass cut-off before estimation [Hz]

@@ -84,7 +84,7 @@ PrefilterOptions PrefilterOptions::FromConfig(const io::Config& cfg, const std::
       {"", {"method", "order", "cutoff_hz", "transition_hz", "kaiser_beta", "weights", "butter_order", "phase",
             "quantity", "gap_factor", "spectrum_nperseg", "dither", "denoise", "noise"}},
       {"dither", {"enabled", "static_s", "mode", "notch_rho", "notch_mu", "slice", "k_sigma", "exclude_top", "min_hz"}},
-      {"denoise", {"enabled", "wavelet", "levels", "threshold", "hard", "boundary"}},
+      {"denoise", {"enabled", "wavelet", "levels", "threshold", "hard", "boundary", "relowpass"}},
       {"noise", {"wavelet", "highpass_hz", "min_band_hz", "skip_finest", "window", "step"}}};
   for (const auto& [sub, names] : kKeys) {
     const std::string path = sub.empty() ? s : p + sub;
@@ -125,6 +125,7 @@ PrefilterOptions PrefilterOptions::FromConfig(const io::Config& cfg, const std::
   if (!wavelet::ParseThresholdRule(thr, &o.threshold)) cfg.Fail(p + "denoise.threshold", "expected sure|hybrid|universal");
   o.hard = cfg.GetBool(p + "denoise.hard", o.hard);
   o.boundary = cfg.GetString(p + "denoise.boundary", o.boundary);
+  o.relowpass = cfg.GetBool(p + "denoise.relowpass", o.relowpass);
   o.noise_wavelet = cfg.GetString(p + "noise.wavelet", o.noise_wavelet);
   o.highpass_hz = cfg.GetDouble(p + "noise.highpass_hz", o.highpass_hz);
   o.min_band_hz = cfg.GetDouble(p + "noise.min_band_hz", o.min_band_hz);
@@ -291,6 +292,9 @@ PrefilterResult RunPrefilter(const ImuSeries& in, const PrefilterOptions& opt, c
               if (dop.levels >= 1) {
                 wavelet::DenoiseResult dr = wavelet::Denoise(y, wden, model, dop);
                 y = std::move(dr.y);
+                // Thresholding breaks the filter bank's alias cancellation and leaks power
+                // back above the cut-off; the low-pass once more removes it.
+                if (opt.relowpass && fir && opt.phase == "zero") y = signal::FiltFilt(signal::Iir{rep.taps, {1.0}}, y);
                 if (s == longest) {
                   cr.model = model;
                   cr.bands = dr.bands;

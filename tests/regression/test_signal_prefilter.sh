@@ -53,7 +53,7 @@ ratio_ok "$T/dit.spectra.csv" 0 4 0.999 1.001 || fail "dither: pass band changed
 # ls + de-noising: runs, writes noise windows with the documented header
 "$DGPOS" prefilter --imu "$T/nav64.txt" --config "$CFG" --method ls+denoise --week 2000 --out "$T/dn.txt" --report "$T/dn" -q
 head -1 "$T/dn.noise_gx.csv" | grep -q "^t_s,gamma,sigma2,sigma_w2$" || fail "ls+denoise: noise table"
-ratio_ok "$T/dn.spectra.csv" 12 32 0 1e-2 || fail "ls+denoise: stop band"
+ratio_ok "$T/dn.spectra.csv" 12 32 0 1e-3 || fail "ls+denoise: stop band"
 # bad config value: exit 2 naming the file and key
 set +e
 "$DGPOS" prefilter --imu "$T/nav64.txt" --config "$CFG" --method median --week 2000 --out "$T/bad.txt" 2> "$T/err.txt"

@@ -59,6 +59,9 @@ struct PrefilterOptions {
   wavelet::ThresholdRule threshold = wavelet::ThresholdRule::kSure;
   bool hard = false;
   std::string boundary = "symmetric";
+  /// Apply the (zero-phase FIR) low-pass again after de-noising: thresholding breaks the
+  /// alias cancellation of the filter bank and leaks ~1e-3..1e-2 of the stop-band power back.
+  bool relowpass = true;
 
   // Noise model (thesis 4.4): EM on the high-passed raw data, bands >= min_band_hz.
   std::string noise_wavelet = "db6";
