@@ -60,6 +60,9 @@ bool PrefilterOptions::Validate(std::string* why) const {
   if (quantity != "increments" && quantity != "rates") return *why = "quantity must be increments|rates", false;
   if (!(gap_factor > 1)) return *why = "gap_factor must be > 1", false;
   if (!(dither_static_s >= 0)) return *why = "dither.static_s must be >= 0", false;
+  if (dither_mode != "fft" && dither_mode != "notch") return *why = "dither.mode must be fft|notch", false;
+  if (!(notch_opt.rho > 0 && notch_opt.rho < 1)) return *why = "dither.notch_rho must lie in (0, 1)", false;
+  if (!(notch_opt.mu >= 0 && notch_opt.mu < 1)) return *why = "dither.notch_mu must lie in [0, 1)", false;
   if (!dither_opt.Validate(why)) return false;
   if (wavelet::ParseDaubechies(wavelet) == 0) return *why = "denoise.wavelet '" + wavelet + "' is not db1..db20 / orderT", false;
   if (wavelet::ParseDaubechies(noise_wavelet) == 0) return *why = "noise.wavelet '" + noise_wavelet + "' is not db1..db20", false;
@@ -76,6 +79,23 @@ bool PrefilterOptions::Validate(std::string* why) const {
 PrefilterOptions PrefilterOptions::FromConfig(const io::Config& cfg, const std::string& s) {
   PrefilterOptions o;
   const std::string p = s.empty() ? "" : s + ".";
+  // Unknown keys are errors (a misspelt key would otherwise silently keep its default).
+  static const std::vector<std::pair<std::string, std::vector<std::string>>> kKeys{
+      {"", {"method", "order", "cutoff_hz", "transition_hz", "kaiser_beta", "weights", "butter_order", "phase",
+            "quantity", "gap_factor", "spectrum_nperseg", "dither", "denoise", "noise"}},
+      {"dither", {"enabled", "static_s", "mode", "notch_rho", "notch_mu", "slice", "k_sigma", "exclude_top", "min_hz"}},
+      {"denoise", {"enabled", "wavelet", "levels", "threshold", "hard", "boundary", "relowpass"}},
+      {"noise", {"wavelet", "highpass_hz", "min_band_hz", "skip_finest", "window", "step"}}};
+  for (const auto& [sub, names] : kKeys) {
+    const std::string path = sub.empty() ? s : p + sub;
+    const YAML::Node node = path.empty() ? cfg.root() : cfg.Node(path);
+    if (!node || !node.IsMap()) continue;
+    for (const auto& kv : node) {
+      const std::string k = kv.first.as<std::string>();
+      if (std::find(names.begin(), names.end(), k) == names.end())
+        cfg.Fail((path.empty() ? "" : path + ".") + k, "unknown key (see configs/prefilter.yaml)");
+    }
+  }
   o.method = cfg.GetString(p + "method", o.method);
   o.order = cfg.GetInt(p + "order", o.order);
   o.cutoff_hz = cfg.GetDouble(p + "cutoff_hz", o.cutoff_hz);
@@ -91,6 +111,9 @@ PrefilterOptions PrefilterOptions::FromConfig(const io::Config& cfg, const std::
   o.gap_factor = cfg.GetDouble(p + "gap_factor", o.gap_factor);
   o.dither = cfg.GetBool(p + "dither.enabled", o.dither);
   o.dither_static_s = cfg.GetDouble(p + "dither.static_s", o.dither_static_s);
+  o.dither_mode = cfg.GetString(p + "dither.mode", o.dither_mode);
+  o.notch_opt.rho = cfg.GetDouble(p + "dither.notch_rho", o.notch_opt.rho);
+  o.notch_opt.mu = cfg.GetDouble(p + "dither.notch_mu", o.notch_opt.mu);
   o.dither_opt.slice = cfg.GetInt(p + "dither.slice", o.dither_opt.slice);
   o.dither_opt.k_sigma = cfg.GetDouble(p + "dither.k_sigma", o.dither_opt.k_sigma);
   o.dither_opt.exclude_top = cfg.GetDouble(p + "dither.exclude_top", o.dither_opt.exclude_top);
@@ -102,6 +125,7 @@ PrefilterOptions PrefilterOptions::FromConfig(const io::Config& cfg, const std::
   if (!wavelet::ParseThresholdRule(thr, &o.threshold)) cfg.Fail(p + "denoise.threshold", "expected sure|hybrid|universal");
   o.hard = cfg.GetBool(p + "denoise.hard", o.hard);
   o.boundary = cfg.GetString(p + "denoise.boundary", o.boundary);
+  o.relowpass = cfg.GetBool(p + "denoise.relowpass", o.relowpass);
   o.noise_wavelet = cfg.GetString(p + "noise.wavelet", o.noise_wavelet);
   o.highpass_hz = cfg.GetDouble(p + "noise.highpass_hz", o.highpass_hz);
   o.min_band_hz = cfg.GetDouble(p + "noise.min_band_hz", o.min_band_hz);
@@ -110,7 +134,11 @@ PrefilterOptions PrefilterOptions::FromConfig(const io::Config& cfg, const std::
   o.noise_step = cfg.GetInt(p + "noise.step", o.noise_step);
   o.spectrum_nperseg = cfg.GetInt(p + "spectrum_nperseg", o.spectrum_nperseg);
   std::string why;
-  if (!o.Validate(&why)) cfg.Fail(p + "method", why);
+  if (!o.Validate(&why)) {
+    // Every Validate message starts with the key it is about (e.g. "order must be even").
+    const std::string key = p + why.substr(0, why.find_first_of(" '"));
+    cfg.Fail(cfg.Has(key) ? key : p + "method", why);
+  }
   return o;
 }
 
@@ -199,7 +227,24 @@ PrefilterResult RunPrefilter(const ImuSeries& in, const PrefilterOptions& opt, c
           size_t ns = len;
           if (opt.dither_static_s > 0) ns = std::min(len, static_cast<size_t>(opt.dither_static_s * fs));
           const std::vector<double> stat(y.begin(), y.begin() + ns);
-          y = signal::RemoveDitherSpikes(y, fs, signal::FindSpikeBins(stat, fs, opt.dither_opt), opt.dither_opt);
+          const std::vector<char> mask = signal::FindSpikeBins(stat, fs, opt.dither_opt);
+          if (opt.dither_mode == "fft") {
+            y = signal::RemoveDitherSpikes(y, fs, mask, opt.dither_opt);
+          } else {
+            // Strongest flagged bin of the static span starts the notch.
+            const size_t L = std::min(static_cast<size_t>(opt.dither_opt.slice), stat.size());
+            const signal::Spectrum a = signal::AmplitudeSpectrum(std::vector<double>(stat.begin(), stat.begin() + L), fs);
+            size_t kbest = 0;
+            for (size_t k = 1; k < mask.size() && k < a.value.size(); ++k)
+              if (mask[k] && (kbest == 0 || a.value[k] > a.value[kbest])) kbest = k;
+            if (kbest > 0) {
+              signal::NotchOptions no = opt.notch_opt;
+              no.f0_hz = a.f_hz[kbest];
+              y = signal::AdaptiveNotch(y, fs, no).y;
+              if (c == 0 || c == 3)
+                rep.notes.push_back(cr.name + ": adaptive notch started at " + std::to_string(no.f0_hz) + " Hz");
+            }
+          }
         }
         const std::vector<double> raw_clean = y;  // dither-free, not low-passed: noise estimation
         if (fir) {
@@ -247,6 +292,9 @@ PrefilterResult RunPrefilter(const ImuSeries& in, const PrefilterOptions& opt, c
               if (dop.levels >= 1) {
                 wavelet::DenoiseResult dr = wavelet::Denoise(y, wden, model, dop);
                 y = std::move(dr.y);
+                // Thresholding breaks the filter bank's alias cancellation and leaks power
+                // back above the cut-off; the low-pass once more removes it.
+                if (opt.relowpass && fir && opt.phase == "zero") y = signal::FiltFilt(signal::Iir{rep.taps, {1.0}}, y);
                 if (s == longest) {
                   cr.model = model;
                   cr.bands = dr.bands;
@@ -264,7 +312,9 @@ PrefilterResult RunPrefilter(const ImuSeries& in, const PrefilterOptions& opt, c
                     cr.window_t_s.push_back(SecondsBetween(tags[b + we.start], tags[0]) + 0.5 * mo.window * dt_nom);
                     cr.window_models.push_back(we.model);
                   }
-                } catch (const std::invalid_argument&) {
+                } catch (const std::invalid_argument& ex) {
+                  rep.notes.push_back(cr.name + " segment " + std::to_string(s) + ": no moving-window noise estimates (" +
+                                      ex.what() + ")");
                 }
               }
             }
