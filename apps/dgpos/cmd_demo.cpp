@@ -9,6 +9,7 @@
 #include "dgpos/core/units.hpp"
 #include "dgpos/geodesy/wgs84.hpp"
 #include "dgpos/io/config.hpp"
+#include "dgpos/io/sim_io.hpp"
 #include "dgpos/pipeline/run_mission.hpp"
 #include "dgpos/pipeline/simulate_mission.hpp"
 #include "dgpos/sim/scenario.hpp"
@@ -21,7 +22,7 @@
 namespace {
 struct Opts {
   std::string out = "out/demo", data = DGPOS_DATA_DIR, prefilter = "none";
-  std::vector<std::string> sets;
+  std::vector<std::string> sets, scenario_sets;
 };
 }  // namespace
 
@@ -31,18 +32,26 @@ DGPOS_COMMAND("demo", "Simulate the bundled Cologne mission (thesis ch. 7) and p
   sub.add_option("--data", o->data, "dgpos data folder holding demo/brdc1820.10n")->capture_default_str();
   sub.add_option("--prefilter", o->prefilter, "Prefilter method for the processing")->capture_default_str();
   sub.add_option("--set", o->sets, "Override a mission processing key, e.g. --set processing.smooth=false");
+  sub.add_option("--scenario-set", o->scenario_sets, "Override a simulation scenario key, e.g. --scenario-set seed=7");
   return dgpos::cli::Runner([o]() {
     using namespace dgpos;
-    sim::Scenario s = sim::DefaultScenario();
     // The thesis' reference station was about 35 km away; the camera had an 85 ms event delay
-    // (thesis 6.2, Fig. 6.5) and a boresight of a few hundredths of a degree.
-    const geodesy::Geodetic site{s.plan.site_lat, s.plan.site_lon, s.plan.ground_h_m};
-    const geodesy::Geodetic base = geodesy::FromEnuOffset(site, Eigen::Vector3d(24750.0, 24750.0, 0.0));
-    s.gnss.base_lat = base.lat;
-    s.gnss.base_lon = base.lon;
-    s.gnss.base_h_m = base.h + 2.0;
-    s.camera.delay_s = 0.085;
-    s.camera.boresight = Eigen::Vector3d(0.10, -0.05, 0.08) * kDeg;
+    // (thesis 6.2, Fig. 6.5) and a boresight of a few hundredths of a degree. These demo
+    // settings are scenario keys, so --scenario-set can change any of them.
+    const sim::Scenario d = sim::DefaultScenario();
+    const geodesy::Geodetic site{d.plan.site_lat, d.plan.site_lon, d.plan.ground_h_m};
+    const geodesy::Geodetic base = geodesy::FromEnuOffset(site, Eigen::Vector3d(24750.0, 24750.0, 2.0));
+    io::Config scfg;
+    std::vector<std::string> ssets = {"gnss.base.lat_deg=" + std::to_string(base.lat / kDeg),
+                                      "gnss.base.lon_deg=" + std::to_string(base.lon / kDeg),
+                                      "gnss.base.h_m=" + std::to_string(base.h), "camera.delay_s=0.085",
+                                      "camera.boresight_arcsec=[360, -180, 288]"};
+    ssets.insert(ssets.end(), o->scenario_sets.begin(), o->scenario_sets.end());
+    auto sst = scfg.SetAll(ssets);
+    if (!sst) throw DataError(sst.error());
+    auto sc = io::ScenarioFromConfig(scfg);
+    if (!sc) throw DataError(sc.error());
+    const sim::Scenario& s = sc.value();
     pipeline::SimulateMissionOptions so;
     so.nav_file = o->data + "/demo/brdc1820.10n";
     if (!std::filesystem::exists(so.nav_file))

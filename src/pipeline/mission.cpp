@@ -20,6 +20,7 @@ bool MissionConfig::Validate(std::string* why) const {
                                           "dither, bartlett, hann, hamming, blackman, kaiser, remez, ls, ls+denoise");
   if (integration != "lc" && integration != "tc") return fail("processing.integration must be lc or tc");
   if (calibrate && reference_eo_file.empty()) return fail("processing.calibrate needs reference_eo");
+  if (delay_from != "attitude" && delay_from != "positions") return fail("processing.delay_from must be attitude or positions");
   if (!image_points_file.empty() && !HasPhoto()) return fail("image_points need camera and events");
   if (static_window_sow && !(static_window_sow->second > static_window_sow->first))
     return fail("processing.static_window_sow must be [start, end] with end > start");
@@ -95,6 +96,7 @@ Result<MissionConfig> MissionFromConfig(const io::Config& cfg) {
   m.smooth = cfg.GetBool("processing.smooth", m.smooth);
   m.adaptive = cfg.GetBool("processing.adaptive", m.adaptive);
   m.calibrate = cfg.GetBool("processing.calibrate", m.calibrate);
+  m.delay_from = cfg.GetString("processing.delay_from", m.delay_from);
   m.crs = cfg.GetString("processing.crs", "");
   if (cfg.Has("processing.static_window_sow")) {
     const auto v = cfg.GetDoubles("processing.static_window_sow", {});
@@ -106,6 +108,10 @@ Result<MissionConfig> MissionFromConfig(const io::Config& cfg) {
   m.fusion.imu = *spec;
   m.fusion.l_ba_b = C_rfu_frd() * m.l_ba_frd_m;
   m.fusion.smooth = m.smooth;
+  // GNSS-IMU time offset (the LTN-90-100 outputs ~55 ms late, thesis 6.2) and lever arm as
+  // filter states, on request.
+  m.fusion.states.time_offset = cfg.GetBool("processing.estimate_time_offset", false);
+  m.fusion.states.lever_arm = cfg.GetBool("processing.estimate_lever_arm", false);
   m.fusion.adaptive.enabled = m.adaptive;
   if (m.static_window_sow) {
     m.fusion.alignment.static_from = GpsTime::FromWeekSow(m.gps_week, m.static_window_sow->first);

@@ -45,6 +45,9 @@ ComponentStats Stats(const std::vector<double>& d) {
 
 namespace {
 
+/// Check points whose intersection 1-sigma exceeds this [m] are left out of the statistics.
+constexpr double kWeakPointSdM = 1.0;
+
 nlohmann::json StatsJson(const ComponentStats& s, double scale = 1.0) {
   return {{"n", s.n}, {"mean", s.mean * scale}, {"std", s.std * scale}, {"rms", s.rms * scale}, {"max_dev", s.max_dev * scale}};
 }
@@ -234,15 +237,19 @@ Result<MissionResult> RunMission(const MissionConfig& m, const std::string& out_
     if (m.HasPhoto()) {
       photo::Camera cam = Take(io::ReadCamera(m.camera_file));
       const auto events = Take(io::ReadEvents(m.events_file));
-      const std::string crs =
-          m.crs.empty() ? photo::MappingFrame::MissionTmDefinition(photo::MissionCentralMeridian(traj, events)) : m.crs;
-      const photo::MappingFrame frame = Take(photo::MappingFrame::FromDefinition(crs));
+      // Mapping frame: the mission's crs; else the reference EO's own (so both compare in one
+      // frame); else a Transverse Mercator on the mission's central meridian (thesis 7.1).
       std::vector<photo::ReferencePair> pairs;
       std::vector<photo::ExteriorOrientation> reference;
+      std::string crs = m.crs;
       if (!m.reference_eo_file.empty()) {
-        reference = Take(io::ReadEoCsvComplete(m.reference_eo_file, crs));
+        std::string ref_crs;
+        reference = Take(io::ReadEoCsvComplete(m.reference_eo_file, m.crs, &ref_crs));
+        if (crs.empty()) crs = ref_crs;
         pairs = Take(photo::MatchReference(events, reference));
       }
+      if (crs.empty()) crs = photo::MappingFrame::MissionTmDefinition(photo::MissionCentralMeridian(traj, events));
+      const photo::MappingFrame frame = Take(photo::MappingFrame::FromDefinition(crs));
       if (m.calibrate) {
         stage("calibrate", [&](StageRecord& r, const ProgressFn&) {
           io::CalibrationReport cr;
@@ -252,6 +259,21 @@ Result<MissionResult> RunMission(const MissionConfig& m, const std::string& out_
           cam.delay_s = cr.delay.delay_s;
           cam.boresight = cr.delay.boresight.boresight;
           cr.lever_arm = Take(photo::CheckLeverArm(traj, pairs, cam));
+          r.figures["delay_attitude_ms"] = cam.delay_s * 1e3;
+          if (m.delay_from == "positions") {
+            // Straight, smooth strips leave the delay weakly observable in the attitude (thesis
+            // 6.3 relies on turbulence); with a surveyed lever arm the perspective-centre
+            // residuals v*delta give it directly. Two passes: delay, then boresight at it.
+            for (int pass = 0; pass < 2; ++pass) {
+              cam.delay_s += cr.lever_arm.residual_delay_s;
+              const auto b = Take(photo::CalibrateBoresight(traj, pairs, cam.delay_s));
+              cam.boresight = b.boresight;
+              cr.delay.boresight = b;
+              cr.lever_arm = Take(photo::CheckLeverArm(traj, pairs, cam));
+            }
+            cr.delay.delay_s = cam.delay_s;
+          }
+          r.figures["delay_from"] = m.delay_from;
           Ok(io::WriteCalibJson(st("calib.json"), cr));
           r.figures["delay_ms"] = cam.delay_s * 1e3;
           r.figures["delay_sigma_ms"] = cr.delay.sigma_s * 1e3;
@@ -330,6 +352,11 @@ Result<MissionResult> RunMission(const MissionConfig& m, const std::string& out_
           } else {
             const auto sum = photo::IntersectImagePoints(eo, cam, meas);
             ground = sum.points;
+            for (auto& g : ground) {
+              const auto en = frame.Forward(g.lat_rad, g.lon_rad);
+              g.easting_m = en.easting;
+              g.northing_m = en.northing;
+            }
             r.figures["method"] = "multi-ray forward intersection with fixed EO";
             r.figures["single_image_points"] = sum.single_image_points.size();
             r.figures["failed_points"] = sum.failed_points.size();
@@ -342,11 +369,18 @@ Result<MissionResult> RunMission(const MissionConfig& m, const std::string& out_
             for (const auto& g : ground) gp.emplace(g.point_id, &g);  // first (multi-ray: the only) solution
             std::string csv = "point_id,de_m,dn_m,dh_m,easting_m,northing_m,height_m,ref_easting_m,ref_northing_m,ref_height_m\n";
             std::vector<double> de, dn, dh;
+            std::vector<std::string> weak;
             for (const auto& c : cps) {
               if (!c.is_check) continue;
               auto it = gp.find(c.point_id);
               if (it == gp.end()) continue;
               const photo::GroundPoint& g = *it->second;
+              // Weak intersection geometry (e.g. two images of a repeated line from the same
+              // station): its own 1-sigma says it cannot check anything; listed, not counted.
+              if (g.sd_enu_m.allFinite() && g.sd_enu_m.maxCoeff() > kWeakPointSdM) {
+                weak.push_back(c.point_id);
+                continue;
+              }
               const Eigen::Vector3d d = geodesy::EnuOffset({c.lat_rad, c.lon_rad, c.h_m}, {g.lat_rad, g.lon_rad, g.h_m});
               const auto ref_en = frame.Forward(c.lat_rad, c.lon_rad);
               char b[512];
@@ -358,6 +392,8 @@ Result<MissionResult> RunMission(const MissionConfig& m, const std::string& out_
               rep.cp_diff.push_back(d);
             }
             Ok(io::WriteFileAtomic(st("checkpoints.csv"), csv));
+            r.figures["weak_geometry_points"] = weak;
+            r.figures["weak_geometry_sd_limit_m"] = kWeakPointSdM;
             res.checkpoints["de_m"] = Stats(de);
             res.checkpoints["dn_m"] = Stats(dn);
             res.checkpoints["dh_m"] = Stats(dh);

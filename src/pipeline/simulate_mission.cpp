@@ -159,6 +159,9 @@ Result<SimulatedMissionSummary> SimulateMission(const sim::Scenario& s, const Si
   y << YAML::Key << "static_window_sow" << YAML::Value << YAML::Flow << YAML::BeginSeq << flight.static_start.Sow()
     << flight.static_end.Sow() << YAML::EndSeq;
   y << YAML::Key << "calibrate" << YAML::Value << opt.block;
+  // The simulated IMU's output delay (LTN-90-100-like, thesis 6.2) is unknown to the
+  // processing: the filter estimates the GNSS-IMU time offset.
+  y << YAML::Key << "estimate_time_offset" << YAML::Value << (s.imu.delay_s != 0.0);
   y << YAML::EndMap << YAML::EndMap;
   DGPOS_TRY(io::WriteFileAtomic(dir + "mission.yaml", std::string(y.c_str()) + "\n"));
   sum.mission_yaml = dir + "mission.yaml";

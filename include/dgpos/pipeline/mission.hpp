@@ -37,6 +37,9 @@ struct MissionConfig {
   std::string prefilter_config;     ///< YAML for the prefilter stage (optional)
   std::string integration = "lc";   ///< lc (decentralised) | tc (centralised)
   bool smooth = true, adaptive = false, calibrate = false;
+  /// Camera delay from the boresight scatter ("attitude", thesis Fig. 6.5) or from the
+  /// perspective-centre residuals with the surveyed lever arm ("positions").
+  std::string delay_from = "attitude";
   std::optional<std::pair<double, double>> static_window_sow;
   std::string crs;                  ///< "" = Transverse Mercator centred on the mission
   fusion::Options fusion;           ///< filter options (sensor spec from imu_grade unless given)
