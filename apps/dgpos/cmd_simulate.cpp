@@ -13,12 +13,14 @@
 #include "dgpos/io/progress.hpp"
 #include "dgpos/io/sim_io.hpp"
 #include "dgpos/io/trajectory_io.hpp"
+#include "dgpos/pipeline/simulate_mission.hpp"
 #include "dgpos/sim/flight.hpp"
 
 namespace {
 struct Opts {
-  std::string scenario, grade, out;
+  std::string scenario, grade, out, nav;
   std::vector<std::string> sets;
+  bool flight_only = false;
 };
 
 void Check(const dgpos::Result<bool>& r) {
@@ -38,6 +40,10 @@ DGPOS_COMMAND("simulate", "Simulate a flight: truth trajectory and IMU data of a
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   sub.add_option("--out", o->out, "Output folder (created)")->required();
+  sub.add_option("--nav", o->nav,
+                 "RINEX navigation file with real orbits for the GNSS simulation (default: gnss.nav_file of the "
+                 "scenario if it exists, else the bundled data/demo/brdc1820.10n)");
+  sub.add_flag("--flight-only", o->flight_only, "Only the flight (truth.csv, imu.txt), no GNSS/camera/mission.yaml");
   return dgpos::cli::Runner([o]() {
     dgpos::io::Config cfg;
     if (!o->scenario.empty()) {
@@ -54,6 +60,25 @@ DGPOS_COMMAND("simulate", "Simulate a flight: truth trajectory and IMU data of a
     std::filesystem::create_directories(o->out, ec);
     if (ec) return dgpos::cli::UsageError("simulate", "cannot create --out folder '" + o->out + "': " + ec.message());
     spdlog::info("simulating '{}' with a {} IMU at {} Hz, seed {}", s.name, s.grade, s.imu_rate_hz, s.seed);
+    if (!o->flight_only) {
+      // A complete mission: flight, GNSS (base + rover RINEX 3), photogrammetric block, mission.yaml.
+      dgpos::pipeline::SimulateMissionOptions so;
+      so.nav_file = !o->nav.empty() ? o->nav
+                    : std::filesystem::exists(s.gnss.nav_file) ? s.gnss.nav_file
+                                                               : std::string(DGPOS_DATA_DIR) + "/demo/brdc1820.10n";
+      if (!std::filesystem::exists(so.nav_file))
+        return dgpos::cli::UsageError("simulate", "navigation file not found: " + so.nav_file + " (give --nav)");
+      dgpos::ProgressBar bar("simulate", !dgpos::cli::Globals().quiet);
+      auto r = dgpos::pipeline::SimulateMission(s, so, o->out, bar.fn());
+      bar.Finish();
+      if (!r) throw dgpos::DataError(r.error());
+      const auto& m = r.value();
+      spdlog::info("{} IMU samples ({:.1f} min), {} GNSS epochs, {} photos in {} strips, {} control + {} check points; "
+                   "mission file {}",
+                   m.imu_samples, m.duration_s / 60.0, m.gnss_epochs, m.photos, m.strips, m.control_points,
+                   m.check_points, m.mission_yaml);
+      return 0;
+    }
     dgpos::sim::FlightSimulation sim;
     {
       dgpos::ProgressBar bar("simulate", !dgpos::cli::Globals().quiet);
