@@ -13,7 +13,7 @@
 namespace {
 
 struct Opts {
-  std::string rover, base, out, mode = "kinematic", direction = "combined", base_xyz, exclude;
+  std::string rover, base, out, mode = "kinematic", direction = "combined", base_xyz, exclude, iono = "off";
   std::vector<std::string> nav;
   double elevation_mask_deg = 10.0, ratio = 3.0, code_sigma = 0.3, phase_sigma = 0.003;
   bool no_l2 = false, no_hold = false;
@@ -42,6 +42,7 @@ DGPOS_COMMAND("rtk", "DD carrier-phase (RTK) positioning of a rover against a ba
   sub.add_option("--phase-sigma", o->phase_sigma, "Zenith phase sigma [m] (default 0.003)");
   sub.add_option("--exclude", o->exclude, "Satellites to exclude, e.g. G05,G12");
   sub.add_flag("--no-l2", o->no_l2, "Use L1 only");
+  sub.add_option("--iono", o->iono, "off|estimate|auto: differential ionosphere states (estimate: experimental)");
   sub.add_flag("--no-hold", o->no_hold, "Disable fix-and-hold");
   sub.add_option("--out", o->out, "Output RTKLIB .pos file")->required();
   return dgpos::cli::Runner([o]() {
@@ -54,6 +55,10 @@ DGPOS_COMMAND("rtk", "DD carrier-phase (RTK) positioning of a rover against a ba
     else if (o->direction == "backward") opt.direction = gnss::RtkDirection::kBackward;
     else if (o->direction == "combined") opt.direction = gnss::RtkDirection::kCombined;
     else return cli::UsageError("rtk", "--direction must be forward, backward or combined");
+    if (o->iono == "off") opt.iono = gnss::IonoMode::kOff;
+    else if (o->iono == "estimate") opt.iono = gnss::IonoMode::kEstimate;
+    else if (o->iono == "auto") opt.iono = gnss::IonoMode::kAuto;
+    else return cli::UsageError("rtk", "--iono must be off, estimate or auto");
     Eigen::Vector3d r_base_e;
     if (!ParseXyz(o->base_xyz, &r_base_e) || r_base_e.norm() < 6.0e6 || r_base_e.norm() > 6.5e6)
       return cli::UsageError("rtk", "--base-xyz must be X,Y,Z in metres near the Earth's surface");

@@ -55,7 +55,7 @@ void RtkFilter::RemoveState(int idx) {
   amb_.erase(amb_.begin() + (idx - 6));
 }
 
-void RtkFilter::AddOrResetAmbiguity(const AmbKey& k, double value_cyc) {
+void RtkFilter::AddOrResetAmbiguity(const AmbKey& k, double value_cyc, double sigma) {
   int idx = StateIndex(k);
   if (idx < 0) {
     const int n = static_cast<int>(x_.size());
@@ -67,7 +67,7 @@ void RtkFilter::AddOrResetAmbiguity(const AmbKey& k, double value_cyc) {
   x_(idx) = value_cyc;
   P_.row(idx).setZero();
   P_.col(idx).setZero();
-  P_(idx, idx) = opt_.amb_init_sigma_cyc * opt_.amb_init_sigma_cyc;
+  P_(idx, idx) = sigma * sigma;
 }
 
 void RtkFilter::Predict(double dt) {
@@ -89,7 +89,8 @@ void RtkFilter::Predict(double dt) {
     P_.block<3, 3>(3, 0) += q * dt * dt / 2.0 * Eigen::Matrix3d::Identity();
     P_.block<3, 3>(3, 3) += q * adt * Eigen::Matrix3d::Identity();
   }
-  for (int i = 6; i < static_cast<int>(x_.size()); ++i) P_(i, i) += opt_.amb_process_noise_cyc2ps * adt;
+  for (int i = 6; i < static_cast<int>(x_.size()); ++i)
+    P_(i, i) += (amb_[i - 6].freq == kIonoFreq ? opt_.iono_process_noise_m2ps : opt_.amb_process_noise_cyc2ps) * adt;
 }
 
 RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, const NavData& nav,
@@ -103,6 +104,8 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
   if (!initialised_) {
     if (!spp.ok) return res;
     x_.head<3>() = spp.r_e;
+    estimate_iono_ = opt_.iono == IonoMode::kEstimate ||
+                     (opt_.iono == IonoMode::kAuto && (spp.r_e - r_base_e).norm() > opt_.iono_auto_baseline_m);
     x_.segment<3>(3) = spp.valid_velocity && opt_.mode == RtkMode::kKinematic ? spp.v_e : Eigen::Vector3d::Zero();
     P_.topLeftCorner(6, 6) = Eigen::MatrixXd::Identity(6, 6) * 100.0;
     P_.block<3, 3>(0, 0) = 30.0 * 30.0 * Eigen::Matrix3d::Identity();
@@ -139,7 +142,17 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
       const AmbKey k{s.sat, f};
       const double init = s.has_code[f] ? (s.sd_phase_m[f] - s.sd_code_m[f]) / Wavelength(f)
                                         : (s.sd_phase_m[f] - s.sd_code_m[0]) / Wavelength(f);
-      if (StateIndex(k) < 0 || slipped.count(k)) AddOrResetAmbiguity(k, init);
+      if (StateIndex(k) < 0 || slipped.count(k)) AddOrResetAmbiguity(k, init, opt_.amb_init_sigma_cyc);
+      amb_last_seen_[k] = rover.t;
+    }
+  const double baseline_m = (x_.head<3>() - r_base_e).norm();
+  if (estimate_iono_)
+    for (const auto& s : dd.sats()) {
+      const AmbKey k{s.sat, kIonoFreq};
+      if (StateIndex(k) < 0) {
+        const double sig = std::max(0.005, opt_.iono_prior_ppm * 1e-6 * baseline_m) / std::max(0.1, std::sin(s.elevation_rad));
+        AddOrResetAmbiguity(k, 0.0, sig);
+      }
       amb_last_seen_[k] = rover.t;
     }
   for (int i = static_cast<int>(amb_.size()) - 1; i >= 0; --i) {
@@ -162,6 +175,15 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
     H.leftCols(3) = lin.H_r_e;
     for (int k = 0; k < m; ++k) {
       const DdRow& r = lin.rows[k];
+      if (estimate_iono_) {
+        // L1 slant delay I: code +γ_f I, phase −γ_f I, γ_f = (f1/f_f)².
+        const double g = r.freq == 0 ? 1.0 : (kFreqL1 / kFreqL2) * (kFreqL1 / kFreqL2);
+        const double sign = r.is_phase ? -g : g;
+        const int is = StateIndex(AmbKey{r.amb_sat.sat, kIonoFreq}), ir = StateIndex(AmbKey{r.amb_ref.sat, kIonoFreq});
+        H(k, is) += sign;
+        H(k, ir) -= sign;
+        v(k) -= sign * (x_(is) - x_(ir));
+      }
       if (!r.is_phase) continue;
       const int i = StateIndex(r.amb_sat), j = StateIndex(r.amb_ref);
       const double lam = Wavelength(r.freq);
@@ -181,7 +203,7 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
           const AmbKey key = r.amb_sat;
           const auto& sat = dd.sats()[r.sat_index];
           const double init = (sat.sd_phase_m[r.freq] - sat.sd_code_m[sat.has_code[r.freq] ? r.freq : 0]) / Wavelength(r.freq);
-          AddOrResetAmbiguity(key, init);
+          AddOrResetAmbiguity(key, init, opt_.amb_init_sigma_cyc);
           bad = true;
         }
       }

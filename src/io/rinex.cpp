@@ -499,33 +499,30 @@ std::string HeaderLine(const std::string& content, const char* label) {
 
 }  // namespace
 
+// A parser that throws DataError, as a Result; and the same from a file.
+template <class T, class F>
+Result<T> Guarded(F parse, std::string_view text, const std::string& name) {
+  try {
+    return parse(text, name);
+  } catch (const DataError& e) {
+    return e.error();
+  }
+}
+template <class T, class F>
+Result<T> FromFile(F parse, const std::string& path) {
+  auto t = ReadWholeFile(path);
+  if (!t) return t.error();
+  return Guarded<T>(parse, t.value(), path);
+}
+
 Result<gnss::ObsData> ParseRinexObs(std::string_view text, const std::string& name) {
-  try {
-    return ParseObs(text, name);
-  } catch (const DataError& e) {
-    return e.error();
-  }
+  return Guarded<gnss::ObsData>(ParseObs, text, name);
 }
-
-Result<gnss::ObsData> ReadRinexObs(const std::string& path) {
-  auto t = ReadWholeFile(path);
-  if (!t) return t.error();
-  return ParseRinexObs(t.value(), path);
-}
-
+Result<gnss::ObsData> ReadRinexObs(const std::string& path) { return FromFile<gnss::ObsData>(ParseObs, path); }
 Result<gnss::NavData> ParseRinexNav(std::string_view text, const std::string& name) {
-  try {
-    return ParseNav(text, name);
-  } catch (const DataError& e) {
-    return e.error();
-  }
+  return Guarded<gnss::NavData>(ParseNav, text, name);
 }
-
-Result<gnss::NavData> ReadRinexNav(const std::string& path) {
-  auto t = ReadWholeFile(path);
-  if (!t) return t.error();
-  return ParseRinexNav(t.value(), path);
-}
+Result<gnss::NavData> ReadRinexNav(const std::string& path) { return FromFile<gnss::NavData>(ParseNav, path); }
 
 void MergeNav(const gnss::NavData& extra, gnss::NavData* into) {
   into->eph.insert(into->eph.end(), extra.eph.begin(), extra.eph.end());

@@ -19,6 +19,10 @@ namespace dgpos::gnss {
 
 enum class RtkMode { kKinematic, kStatic };
 enum class RtkDirection { kForward, kBackward, kCombined };
+/// Differential ionosphere: ignored (short baselines), estimated as one SD slant delay state
+/// per satellite (L1 metres; code +γ_f I, phase −γ_f I), or estimated when the baseline at
+/// initialisation exceeds `iono_auto_baseline_m`.
+enum class IonoMode { kOff, kEstimate, kAuto };
 
 struct RtkOptions {
   RtkMode mode = RtkMode::kKinematic;
@@ -35,6 +39,10 @@ struct RtkOptions {
   double hold_sigma_cyc = 0.001;
   double max_age_s = 30.0;            ///< base/rover epochs further apart are not paired
   double innovation_gate_m = 3.0;     ///< phase residuals above this reset that ambiguity
+  IonoMode iono = IonoMode::kOff;     ///< kEstimate: experimental (float only on the 35-km tests)
+  double iono_auto_baseline_m = 10e3;
+  double iono_prior_ppm = 2.0;        ///< prior SD iono sigma: ppm × baseline / sin(el)
+  double iono_process_noise_m2ps = 1e-7;  ///< SD iono random walk [m²/s]
   bool Validate(std::string* why) const;
 };
 
@@ -82,15 +90,18 @@ class RtkFilter {
 
  private:
   void Predict(double dt);
-  void AddOrResetAmbiguity(const AmbKey& k, double value_cyc);
+  /// SD ambiguity [cycles] (k.freq 0/1) or SD ionosphere [m] (k.freq == kIonoFreq).
+  void AddOrResetAmbiguity(const AmbKey& k, double value_cyc, double sigma);
   int StateIndex(const AmbKey& k) const;
   void RemoveState(int idx);
   RtkOptions opt_;
   Eigen::VectorXd x_;     ///< [r_e(3), v_e(3), SD ambiguities [cycles]]
   Eigen::MatrixXd P_;
-  std::vector<AmbKey> amb_;   ///< ambiguity of state 6 + i
+  std::vector<AmbKey> amb_;   ///< ambiguity (or ionosphere, freq == kIonoFreq) of state 6 + i
+  static constexpr int kIonoFreq = -1;
   std::map<AmbKey, GpsTime> amb_last_seen_;
   bool initialised_ = false;
+  bool estimate_iono_ = false;
   GpsTime t_prev_;
   SlipDetector rover_slip_, base_slip_;
 };
