@@ -246,11 +246,43 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
 
   // Ambiguity resolution on the DD combinations of the SD states.
   std::vector<std::pair<int, int>> dd_pairs;  // (state of sat, state of ref)
+  std::vector<std::pair<int, int>> l1_pairs;
+  std::map<SatId, std::array<std::pair<int, int>, 2>> by_sat;
+  std::map<SatId, int> by_sat_mask;
   for (const auto& r : lin.rows) {
     if (!r.is_phase) continue;
     const auto& sat = dd.sats()[r.sat_index];
     if (sat.elevation_rad < opt_.dd.elevation_mask_rad) continue;
-    dd_pairs.push_back({StateIndex(r.amb_sat), StateIndex(r.amb_ref)});
+    const std::pair<int, int> pr{StateIndex(r.amb_sat), StateIndex(r.amb_ref)};
+    dd_pairs.push_back(pr);
+    if (r.freq == 0) l1_pairs.push_back(pr);
+    if (dd.reference(0) >= 0 && r.amb_ref.sat == dd.sats()[dd.reference(0)].sat) {
+      by_sat[sat.sat][r.freq] = pr;
+      by_sat_mask[sat.sat] |= 1 << r.freq;
+    }
+  }
+  const int n = static_cast<int>(x_.size());
+  if (estimate_iono_) {
+    // Long baselines (docs/gnss.md §10): wide-lane DDs N1 − N2 first, held when the ratio
+    // passes, then the L1 DDs with the wide lane in the covariance.
+    std::vector<Eigen::RowVectorXd> rows;
+    if (dd.reference(0) >= 0 && dd.reference(1) >= 0 && dd.sats()[dd.reference(0)].sat == dd.sats()[dd.reference(1)].sat)
+      for (const auto& [sat, prs] : by_sat) {
+        if (by_sat_mask[sat] != 3) continue;
+        Eigen::RowVectorXd t = Eigen::RowVectorXd::Zero(n);
+        t(prs[0].first) += 1.0;
+        t(prs[0].second) -= 1.0;
+        t(prs[1].first) -= 1.0;
+        t(prs[1].second) += 1.0;
+        rows.push_back(t);
+      }
+    if (static_cast<int>(rows.size()) >= opt_.min_fix_dd) {
+      Eigen::MatrixXd T(static_cast<int>(rows.size()), n);
+      for (size_t k = 0; k < rows.size(); ++k) T.row(static_cast<int>(k)) = rows[k];
+      const AmbiguityFix wl = FixAmbiguityCombination(x_, P_, T, opt_.ratio_threshold);
+      if (wl.fixed) HoldDdAmbiguities(wl, opt_.hold_sigma_cyc, &x_, &P_);
+    }
+    dd_pairs = l1_pairs;
   }
   if (static_cast<int>(dd_pairs.size()) >= opt_.min_fix_dd) {
     const AmbiguityFix fix = FixDdAmbiguities(x_, P_, dd_pairs, opt_.ratio_threshold);
@@ -268,15 +300,20 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
 
 AmbiguityFix FixDdAmbiguities(const Eigen::VectorXd& x, const Eigen::MatrixXd& P,
                               const std::vector<std::pair<int, int>>& dd_pairs, double ratio_threshold) {
-  AmbiguityFix f;
   const int nd = static_cast<int>(dd_pairs.size());
-  const int n = static_cast<int>(x.size());
-  if (nd == 0) return f;
-  f.T = Eigen::MatrixXd::Zero(nd, n);
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(nd, x.size());
   for (int k = 0; k < nd; ++k) {
-    f.T(k, dd_pairs[k].first) = 1.0;
-    f.T(k, dd_pairs[k].second) = -1.0;
+    T(k, dd_pairs[k].first) = 1.0;
+    T(k, dd_pairs[k].second) = -1.0;
   }
+  return FixAmbiguityCombination(x, P, T, ratio_threshold);
+}
+
+AmbiguityFix FixAmbiguityCombination(const Eigen::VectorXd& x, const Eigen::MatrixXd& P, const Eigen::MatrixXd& T,
+                                     double ratio_threshold) {
+  AmbiguityFix f;
+  if (T.rows() == 0) return f;
+  f.T = T;
   const Eigen::VectorXd a = f.T * x;
   Eigen::MatrixXd Qa = f.T * P * f.T.transpose();
   Qa = 0.5 * (Qa + Qa.transpose());

@@ -63,6 +63,10 @@ struct AmbiguityFix {
 AmbiguityFix FixDdAmbiguities(const Eigen::VectorXd& x, const Eigen::MatrixXd& P,
                               const std::vector<std::pair<int, int>>& dd_pairs, double ratio_threshold);
 
+/// Same for any integer combinations T x of the state (rows of integers), e.g. wide lanes.
+AmbiguityFix FixAmbiguityCombination(const Eigen::VectorXd& x, const Eigen::MatrixXd& P, const Eigen::MatrixXd& T,
+                                     double ratio_threshold);
+
 /// Apply fixed DDs as pseudo-measurements T x = z with sigma `sigma_cyc` (fix-and-hold).
 void HoldDdAmbiguities(const AmbiguityFix& fix, double sigma_cyc, Eigen::VectorXd* x, Eigen::MatrixXd* P);
 
