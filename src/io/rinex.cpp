@@ -152,28 +152,20 @@ SystemIndex BuildIndex(char sys, const std::vector<std::string>& codes) {
 }
 
 void FillView(const SystemIndex& si, SatObservation* so) {
+  // First present value in priority order, or nullptr.
+  auto first = [&](const std::vector<int>& idx) -> const ObsValue* {
+    for (int i : idx)
+      if (so->values[i].present) return &so->values[i];
+    return nullptr;
+  };
   for (int b = 0; b < 2; ++b) {
-    for (int i : si.idx[0][b])
-      if (so->values[i].present) {
-        so->code_m[b] = so->values[i].value;
-        break;
-      }
-    for (int i : si.idx[1][b])
-      if (so->values[i].present) {
-        so->phase_cyc[b] = so->values[i].value;
-        so->lli[b] = so->values[i].lli;
-        break;
-      }
-    for (int i : si.idx[2][b])
-      if (so->values[i].present) {
-        so->doppler_hz[b] = so->values[i].value;
-        break;
-      }
-    for (int i : si.idx[3][b])
-      if (so->values[i].present) {
-        so->snr_dbhz[b] = so->values[i].value;
-        break;
-      }
+    if (const ObsValue* v = first(si.idx[0][b])) so->code_m[b] = v->value;
+    if (const ObsValue* v = first(si.idx[1][b])) {
+      so->phase_cyc[b] = v->value;
+      so->lli[b] = v->lli;
+    }
+    if (const ObsValue* v = first(si.idx[2][b])) so->doppler_hz[b] = v->value;
+    if (const ObsValue* v = first(si.idx[3][b])) so->snr_dbhz[b] = v->value;
   }
 }
 
