@@ -17,6 +17,7 @@ struct Opts {
   std::vector<std::string> nav;
   double elevation_mask_deg = 10.0, ratio = 3.0, code_sigma = 0.3, phase_sigma = 0.003;
   bool no_l2 = false, no_hold = false;
+  int hold_after = 1;
 };
 
 bool ParseXyz(const std::string& s, Eigen::Vector3d* v) {
@@ -44,6 +45,7 @@ DGPOS_COMMAND("rtk", "DD carrier-phase (RTK) positioning of a rover against a ba
   sub.add_flag("--no-l2", o->no_l2, "Use L1 only");
   sub.add_option("--iono", o->iono, "off|estimate|auto: differential ionosphere states (estimate: experimental)");
   sub.add_flag("--no-hold", o->no_hold, "Disable fix-and-hold");
+  sub.add_option("--hold-after", o->hold_after, "Hold only after N consecutive fixed epochs (default 1)");
   sub.add_option("--out", o->out, "Output RTKLIB .pos file")->required();
   return dgpos::cli::Runner([o]() {
     using namespace dgpos;
@@ -69,6 +71,7 @@ DGPOS_COMMAND("rtk", "DD carrier-phase (RTK) positioning of a rover against a ba
     opt.dd.use_l2 = !o->no_l2;
     opt.ratio_threshold = o->ratio;
     opt.fix_and_hold = !o->no_hold;
+    opt.hold_after_epochs = o->hold_after;
     if (!o->exclude.empty()) {
       std::stringstream ss(o->exclude);
       std::string tok;

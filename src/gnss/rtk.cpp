@@ -23,6 +23,7 @@ bool RtkOptions::Validate(std::string* why) const {
   if (!(amb_init_sigma_cyc > 0.0)) return fail("amb_init_sigma must be > 0");
   if (!(ratio_threshold >= 1.0)) return fail("ratio threshold must be >= 1");
   if (min_fix_dd < 1) return fail("min_fix_dd must be >= 1");
+  if (hold_after_epochs < 1) return fail("hold_after_epochs must be >= 1");
   if (!(max_age_s >= 0.0)) return fail("max_age must be >= 0");
   return true;
 }
@@ -292,8 +293,14 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
       res.v_e = fix.x_fixed.segment<3>(3);
       res.cov_r_e = fix.P_fixed.block<3, 3>(0, 0);
       res.quality = 1;
-      if (opt_.fix_and_hold) HoldDdAmbiguities(fix, opt_.hold_sigma_cyc, &x_, &P_);
+      ++consecutive_fixes_;
+      if (opt_.fix_and_hold && consecutive_fixes_ >= opt_.hold_after_epochs)
+        HoldDdAmbiguities(fix, opt_.hold_sigma_cyc, &x_, &P_);
+    } else {
+      consecutive_fixes_ = 0;
     }
+  } else {
+    consecutive_fixes_ = 0;
   }
   return res;
 }

@@ -67,8 +67,9 @@ struct SatState {
 
 /// Satellite position/velocity/clock at GPS time `t_tx` (transmit, satellite time corrected)
 /// from broadcast ephemeris, IS-GPS-200 Table 20-IV; relativistic clock term
-/// F e sqrt(A) sin(E) included (Δt_r, IS-GPS-200 §20.3.3.3.3.1). Velocity by analytic
-/// differentiation. Accuracy: that of the broadcast orbit (~1 m), exact w.r.t. the ICD.
+/// F e sqrt(A) sin(E) included (Δt_r, IS-GPS-200 §20.3.3.3.3.1). Velocity by central
+/// differences (h = 50 ms, < 1e-6 m/s). Accuracy: that of the broadcast orbit (~1 m), exact
+/// w.r.t. the ICD.
 SatState SatellitePosition(const Ephemeris& eph, GpsTime t_tx);
 
 /// Satellite clock offset [s] (polynomial + relativistic term) at the transmit time `t_tx`.

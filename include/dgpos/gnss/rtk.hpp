@@ -36,6 +36,7 @@ struct RtkOptions {
   double ratio_threshold = 3.0;       ///< accept the fix when sqnorm2/sqnorm1 >= this
   int min_fix_dd = 4;                 ///< minimal number of DD ambiguities to attempt a fix
   bool fix_and_hold = true;           ///< feed fixed DDs back as pseudo-measurements
+  int hold_after_epochs = 1;          ///< hold only after this many consecutive fixed epochs
   double hold_sigma_cyc = 0.001;
   double max_age_s = 30.0;            ///< base/rover epochs further apart are not paired
   double innovation_gate_m = 3.0;     ///< phase residuals above this reset that ambiguity
@@ -106,6 +107,7 @@ class RtkFilter {
   std::map<AmbKey, GpsTime> amb_last_seen_;
   bool initialised_ = false;
   bool estimate_iono_ = false;
+  int consecutive_fixes_ = 0;
   GpsTime t_prev_;
   SlipDetector rover_slip_, base_slip_;
 };
