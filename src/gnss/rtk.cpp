@@ -23,6 +23,7 @@ bool RtkOptions::Validate(std::string* why) const {
   if (!(amb_init_sigma_cyc > 0.0)) return fail("amb_init_sigma must be > 0");
   if (!(ratio_threshold >= 1.0)) return fail("ratio threshold must be >= 1");
   if (min_fix_dd < 1) return fail("min_fix_dd must be >= 1");
+  if (hold_after_epochs < 1) return fail("hold_after_epochs must be >= 1");
   if (!(max_age_s >= 0.0)) return fail("max_age must be >= 0");
   return true;
 }
@@ -55,7 +56,7 @@ void RtkFilter::RemoveState(int idx) {
   amb_.erase(amb_.begin() + (idx - 6));
 }
 
-void RtkFilter::AddOrResetAmbiguity(const AmbKey& k, double value_cyc) {
+void RtkFilter::AddOrResetAmbiguity(const AmbKey& k, double value_cyc, double sigma) {
   int idx = StateIndex(k);
   if (idx < 0) {
     const int n = static_cast<int>(x_.size());
@@ -67,7 +68,7 @@ void RtkFilter::AddOrResetAmbiguity(const AmbKey& k, double value_cyc) {
   x_(idx) = value_cyc;
   P_.row(idx).setZero();
   P_.col(idx).setZero();
-  P_(idx, idx) = opt_.amb_init_sigma_cyc * opt_.amb_init_sigma_cyc;
+  P_(idx, idx) = sigma * sigma;
 }
 
 void RtkFilter::Predict(double dt) {
@@ -89,7 +90,8 @@ void RtkFilter::Predict(double dt) {
     P_.block<3, 3>(3, 0) += q * dt * dt / 2.0 * Eigen::Matrix3d::Identity();
     P_.block<3, 3>(3, 3) += q * adt * Eigen::Matrix3d::Identity();
   }
-  for (int i = 6; i < static_cast<int>(x_.size()); ++i) P_(i, i) += opt_.amb_process_noise_cyc2ps * adt;
+  for (int i = 6; i < static_cast<int>(x_.size()); ++i)
+    P_(i, i) += (amb_[i - 6].freq == kIonoFreq ? opt_.iono_process_noise_m2ps : opt_.amb_process_noise_cyc2ps) * adt;
 }
 
 RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, const NavData& nav,
@@ -103,6 +105,8 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
   if (!initialised_) {
     if (!spp.ok) return res;
     x_.head<3>() = spp.r_e;
+    estimate_iono_ = opt_.iono == IonoMode::kEstimate ||
+                     (opt_.iono == IonoMode::kAuto && (spp.r_e - r_base_e).norm() > opt_.iono_auto_baseline_m);
     x_.segment<3>(3) = spp.valid_velocity && opt_.mode == RtkMode::kKinematic ? spp.v_e : Eigen::Vector3d::Zero();
     P_.topLeftCorner(6, 6) = Eigen::MatrixXd::Identity(6, 6) * 100.0;
     P_.block<3, 3>(0, 0) = 30.0 * 30.0 * Eigen::Matrix3d::Identity();
@@ -139,7 +143,17 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
       const AmbKey k{s.sat, f};
       const double init = s.has_code[f] ? (s.sd_phase_m[f] - s.sd_code_m[f]) / Wavelength(f)
                                         : (s.sd_phase_m[f] - s.sd_code_m[0]) / Wavelength(f);
-      if (StateIndex(k) < 0 || slipped.count(k)) AddOrResetAmbiguity(k, init);
+      if (StateIndex(k) < 0 || slipped.count(k)) AddOrResetAmbiguity(k, init, opt_.amb_init_sigma_cyc);
+      amb_last_seen_[k] = rover.t;
+    }
+  const double baseline_m = (x_.head<3>() - r_base_e).norm();
+  if (estimate_iono_)
+    for (const auto& s : dd.sats()) {
+      const AmbKey k{s.sat, kIonoFreq};
+      if (StateIndex(k) < 0) {
+        const double sig = std::max(0.005, opt_.iono_prior_ppm * 1e-6 * baseline_m) / std::max(0.1, std::sin(s.elevation_rad));
+        AddOrResetAmbiguity(k, 0.0, sig);
+      }
       amb_last_seen_[k] = rover.t;
     }
   for (int i = static_cast<int>(amb_.size()) - 1; i >= 0; --i) {
@@ -162,6 +176,15 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
     H.leftCols(3) = lin.H_r_e;
     for (int k = 0; k < m; ++k) {
       const DdRow& r = lin.rows[k];
+      if (estimate_iono_) {
+        // L1 slant delay I: code +γ_f I, phase −γ_f I, γ_f = (f1/f_f)².
+        const double g = r.freq == 0 ? 1.0 : (kFreqL1 / kFreqL2) * (kFreqL1 / kFreqL2);
+        const double sign = r.is_phase ? -g : g;
+        const int is = StateIndex(AmbKey{r.amb_sat.sat, kIonoFreq}), ir = StateIndex(AmbKey{r.amb_ref.sat, kIonoFreq});
+        H(k, is) += sign;
+        H(k, ir) -= sign;
+        v(k) -= sign * (x_(is) - x_(ir));
+      }
       if (!r.is_phase) continue;
       const int i = StateIndex(r.amb_sat), j = StateIndex(r.amb_ref);
       const double lam = Wavelength(r.freq);
@@ -181,7 +204,7 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
           const AmbKey key = r.amb_sat;
           const auto& sat = dd.sats()[r.sat_index];
           const double init = (sat.sd_phase_m[r.freq] - sat.sd_code_m[sat.has_code[r.freq] ? r.freq : 0]) / Wavelength(r.freq);
-          AddOrResetAmbiguity(key, init);
+          AddOrResetAmbiguity(key, init, opt_.amb_init_sigma_cyc);
           bad = true;
         }
       }
@@ -224,11 +247,43 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
 
   // Ambiguity resolution on the DD combinations of the SD states.
   std::vector<std::pair<int, int>> dd_pairs;  // (state of sat, state of ref)
+  std::vector<std::pair<int, int>> l1_pairs;
+  std::map<SatId, std::array<std::pair<int, int>, 2>> by_sat;
+  std::map<SatId, int> by_sat_mask;
   for (const auto& r : lin.rows) {
     if (!r.is_phase) continue;
     const auto& sat = dd.sats()[r.sat_index];
     if (sat.elevation_rad < opt_.dd.elevation_mask_rad) continue;
-    dd_pairs.push_back({StateIndex(r.amb_sat), StateIndex(r.amb_ref)});
+    const std::pair<int, int> pr{StateIndex(r.amb_sat), StateIndex(r.amb_ref)};
+    dd_pairs.push_back(pr);
+    if (r.freq == 0) l1_pairs.push_back(pr);
+    if (dd.reference(0) >= 0 && r.amb_ref.sat == dd.sats()[dd.reference(0)].sat) {
+      by_sat[sat.sat][r.freq] = pr;
+      by_sat_mask[sat.sat] |= 1 << r.freq;
+    }
+  }
+  const int n = static_cast<int>(x_.size());
+  if (estimate_iono_) {
+    // Long baselines (docs/gnss.md §10): wide-lane DDs N1 − N2 first, held when the ratio
+    // passes, then the L1 DDs with the wide lane in the covariance.
+    std::vector<Eigen::RowVectorXd> rows;
+    if (dd.reference(0) >= 0 && dd.reference(1) >= 0 && dd.sats()[dd.reference(0)].sat == dd.sats()[dd.reference(1)].sat)
+      for (const auto& [sat, prs] : by_sat) {
+        if (by_sat_mask[sat] != 3) continue;
+        Eigen::RowVectorXd t = Eigen::RowVectorXd::Zero(n);
+        t(prs[0].first) += 1.0;
+        t(prs[0].second) -= 1.0;
+        t(prs[1].first) -= 1.0;
+        t(prs[1].second) += 1.0;
+        rows.push_back(t);
+      }
+    if (static_cast<int>(rows.size()) >= opt_.min_fix_dd) {
+      Eigen::MatrixXd T(static_cast<int>(rows.size()), n);
+      for (size_t k = 0; k < rows.size(); ++k) T.row(static_cast<int>(k)) = rows[k];
+      const AmbiguityFix wl = FixAmbiguityCombination(x_, P_, T, opt_.ratio_threshold);
+      if (wl.fixed) HoldDdAmbiguities(wl, opt_.hold_sigma_cyc, &x_, &P_);
+    }
+    dd_pairs = l1_pairs;
   }
   if (static_cast<int>(dd_pairs.size()) >= opt_.min_fix_dd) {
     const AmbiguityFix fix = FixDdAmbiguities(x_, P_, dd_pairs, opt_.ratio_threshold);
@@ -238,23 +293,34 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
       res.v_e = fix.x_fixed.segment<3>(3);
       res.cov_r_e = fix.P_fixed.block<3, 3>(0, 0);
       res.quality = 1;
-      if (opt_.fix_and_hold) HoldDdAmbiguities(fix, opt_.hold_sigma_cyc, &x_, &P_);
+      ++consecutive_fixes_;
+      if (opt_.fix_and_hold && consecutive_fixes_ >= opt_.hold_after_epochs)
+        HoldDdAmbiguities(fix, opt_.hold_sigma_cyc, &x_, &P_);
+    } else {
+      consecutive_fixes_ = 0;
     }
+  } else {
+    consecutive_fixes_ = 0;
   }
   return res;
 }
 
 AmbiguityFix FixDdAmbiguities(const Eigen::VectorXd& x, const Eigen::MatrixXd& P,
                               const std::vector<std::pair<int, int>>& dd_pairs, double ratio_threshold) {
-  AmbiguityFix f;
   const int nd = static_cast<int>(dd_pairs.size());
-  const int n = static_cast<int>(x.size());
-  if (nd == 0) return f;
-  f.T = Eigen::MatrixXd::Zero(nd, n);
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(nd, x.size());
   for (int k = 0; k < nd; ++k) {
-    f.T(k, dd_pairs[k].first) = 1.0;
-    f.T(k, dd_pairs[k].second) = -1.0;
+    T(k, dd_pairs[k].first) = 1.0;
+    T(k, dd_pairs[k].second) = -1.0;
   }
+  return FixAmbiguityCombination(x, P, T, ratio_threshold);
+}
+
+AmbiguityFix FixAmbiguityCombination(const Eigen::VectorXd& x, const Eigen::MatrixXd& P, const Eigen::MatrixXd& T,
+                                     double ratio_threshold) {
+  AmbiguityFix f;
+  if (T.rows() == 0) return f;
+  f.T = T;
   const Eigen::VectorXd a = f.T * x;
   Eigen::MatrixXd Qa = f.T * P * f.T.transpose();
   Qa = 0.5 * (Qa + Qa.transpose());

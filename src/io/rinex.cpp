@@ -152,28 +152,20 @@ SystemIndex BuildIndex(char sys, const std::vector<std::string>& codes) {
 }
 
 void FillView(const SystemIndex& si, SatObservation* so) {
+  // First present value in priority order, or nullptr.
+  auto first = [&](const std::vector<int>& idx) -> const ObsValue* {
+    for (int i : idx)
+      if (so->values[i].present) return &so->values[i];
+    return nullptr;
+  };
   for (int b = 0; b < 2; ++b) {
-    for (int i : si.idx[0][b])
-      if (so->values[i].present) {
-        so->code_m[b] = so->values[i].value;
-        break;
-      }
-    for (int i : si.idx[1][b])
-      if (so->values[i].present) {
-        so->phase_cyc[b] = so->values[i].value;
-        so->lli[b] = so->values[i].lli;
-        break;
-      }
-    for (int i : si.idx[2][b])
-      if (so->values[i].present) {
-        so->doppler_hz[b] = so->values[i].value;
-        break;
-      }
-    for (int i : si.idx[3][b])
-      if (so->values[i].present) {
-        so->snr_dbhz[b] = so->values[i].value;
-        break;
-      }
+    if (const ObsValue* v = first(si.idx[0][b])) so->code_m[b] = v->value;
+    if (const ObsValue* v = first(si.idx[1][b])) {
+      so->phase_cyc[b] = v->value;
+      so->lli[b] = v->lli;
+    }
+    if (const ObsValue* v = first(si.idx[2][b])) so->doppler_hz[b] = v->value;
+    if (const ObsValue* v = first(si.idx[3][b])) so->snr_dbhz[b] = v->value;
   }
 }
 
@@ -499,33 +491,30 @@ std::string HeaderLine(const std::string& content, const char* label) {
 
 }  // namespace
 
+// A parser that throws DataError, as a Result; and the same from a file.
+template <class T, class F>
+Result<T> Guarded(F parse, std::string_view text, const std::string& name) {
+  try {
+    return parse(text, name);
+  } catch (const DataError& e) {
+    return e.error();
+  }
+}
+template <class T, class F>
+Result<T> FromFile(F parse, const std::string& path) {
+  auto t = ReadWholeFile(path);
+  if (!t) return t.error();
+  return Guarded<T>(parse, t.value(), path);
+}
+
 Result<gnss::ObsData> ParseRinexObs(std::string_view text, const std::string& name) {
-  try {
-    return ParseObs(text, name);
-  } catch (const DataError& e) {
-    return e.error();
-  }
+  return Guarded<gnss::ObsData>(ParseObs, text, name);
 }
-
-Result<gnss::ObsData> ReadRinexObs(const std::string& path) {
-  auto t = ReadWholeFile(path);
-  if (!t) return t.error();
-  return ParseRinexObs(t.value(), path);
-}
-
+Result<gnss::ObsData> ReadRinexObs(const std::string& path) { return FromFile<gnss::ObsData>(ParseObs, path); }
 Result<gnss::NavData> ParseRinexNav(std::string_view text, const std::string& name) {
-  try {
-    return ParseNav(text, name);
-  } catch (const DataError& e) {
-    return e.error();
-  }
+  return Guarded<gnss::NavData>(ParseNav, text, name);
 }
-
-Result<gnss::NavData> ReadRinexNav(const std::string& path) {
-  auto t = ReadWholeFile(path);
-  if (!t) return t.error();
-  return ParseRinexNav(t.value(), path);
-}
+Result<gnss::NavData> ReadRinexNav(const std::string& path) { return FromFile<gnss::NavData>(ParseNav, path); }
 
 void MergeNav(const gnss::NavData& extra, gnss::NavData* into) {
   into->eph.insert(into->eph.end(), extra.eph.begin(), extra.eph.end());

@@ -19,6 +19,10 @@ namespace dgpos::gnss {
 
 enum class RtkMode { kKinematic, kStatic };
 enum class RtkDirection { kForward, kBackward, kCombined };
+/// Differential ionosphere: ignored (short baselines), estimated as one SD slant delay state
+/// per satellite (L1 metres; code +γ_f I, phase −γ_f I), or estimated when the baseline at
+/// initialisation exceeds `iono_auto_baseline_m`.
+enum class IonoMode { kOff, kEstimate, kAuto };
 
 struct RtkOptions {
   RtkMode mode = RtkMode::kKinematic;
@@ -32,9 +36,14 @@ struct RtkOptions {
   double ratio_threshold = 3.0;       ///< accept the fix when sqnorm2/sqnorm1 >= this
   int min_fix_dd = 4;                 ///< minimal number of DD ambiguities to attempt a fix
   bool fix_and_hold = true;           ///< feed fixed DDs back as pseudo-measurements
+  int hold_after_epochs = 1;          ///< hold only after this many consecutive fixed epochs
   double hold_sigma_cyc = 0.001;
   double max_age_s = 30.0;            ///< base/rover epochs further apart are not paired
   double innovation_gate_m = 3.0;     ///< phase residuals above this reset that ambiguity
+  IonoMode iono = IonoMode::kOff;     ///< kEstimate: experimental (float only on the 35-km tests)
+  double iono_auto_baseline_m = 10e3;
+  double iono_prior_ppm = 2.0;        ///< prior SD iono sigma: ppm × baseline / sin(el)
+  double iono_process_noise_m2ps = 1e-7;  ///< SD iono random walk [m²/s]
   bool Validate(std::string* why) const;
 };
 
@@ -54,6 +63,10 @@ struct AmbiguityFix {
 /// `dd_pairs`: (state index of the satellite's SD ambiguity, of the reference's) per DD.
 AmbiguityFix FixDdAmbiguities(const Eigen::VectorXd& x, const Eigen::MatrixXd& P,
                               const std::vector<std::pair<int, int>>& dd_pairs, double ratio_threshold);
+
+/// Same for any integer combinations T x of the state (rows of integers), e.g. wide lanes.
+AmbiguityFix FixAmbiguityCombination(const Eigen::VectorXd& x, const Eigen::MatrixXd& P, const Eigen::MatrixXd& T,
+                                     double ratio_threshold);
 
 /// Apply fixed DDs as pseudo-measurements T x = z with sigma `sigma_cyc` (fix-and-hold).
 void HoldDdAmbiguities(const AmbiguityFix& fix, double sigma_cyc, Eigen::VectorXd* x, Eigen::MatrixXd* P);
@@ -82,15 +95,19 @@ class RtkFilter {
 
  private:
   void Predict(double dt);
-  void AddOrResetAmbiguity(const AmbKey& k, double value_cyc);
+  /// SD ambiguity [cycles] (k.freq 0/1) or SD ionosphere [m] (k.freq == kIonoFreq).
+  void AddOrResetAmbiguity(const AmbKey& k, double value_cyc, double sigma);
   int StateIndex(const AmbKey& k) const;
   void RemoveState(int idx);
   RtkOptions opt_;
   Eigen::VectorXd x_;     ///< [r_e(3), v_e(3), SD ambiguities [cycles]]
   Eigen::MatrixXd P_;
-  std::vector<AmbKey> amb_;   ///< ambiguity of state 6 + i
+  std::vector<AmbKey> amb_;   ///< ambiguity (or ionosphere, freq == kIonoFreq) of state 6 + i
+  static constexpr int kIonoFreq = -1;
   std::map<AmbKey, GpsTime> amb_last_seen_;
   bool initialised_ = false;
+  bool estimate_iono_ = false;
+  int consecutive_fixes_ = 0;
   GpsTime t_prev_;
   SlipDetector rover_slip_, base_slip_;
 };
