@@ -1,0 +1,55 @@
+#!/bin/bash
+# dgpos integrate at the CLI: bad input gives exit 2 with FILE:LINE and no output under the
+# final name; tight coupling is refused; on drive-0708 (when ../shared is there) a 15-s outage
+# run writes a complete trajectory in GPS time and a filter log.
+set -u
+DGPOS=${DGPOS:-build/bin/dgpos}
+SRC=${DGPOS_SOURCE_DIR:-.}
+SHARED=${DGPOS_SHARED_DIR:-$SRC/../shared}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+NOISE="--set imu_errors.gyro_arw_deg_sqrt_h=0.5 --set imu_errors.accel_vrw_mps_sqrt_h=0.1"
+
+# 1. malformed IMU line -> exit 2, names file:line, no output
+printf '100.00 0 0 0 0 0 -0.098\n100.01 0 0 zz 0 0 -0.098\n' > "$T/imu.txt"
+printf '100.0 40.0 -105.0 1600.0 0.01 0.01 0.01\n' > "$T/gnss.txt"
+"$DGPOS" integrate --imu "$T/imu.txt" --imu-format kfgins --gnss "$T/gnss.txt" --gnss-format kfgins \
+  --out "$T/o.csv" -q $NOISE 2> "$T/err"; rc=$?
+[ $rc -eq 2 ] || fail "malformed IMU: exit $rc"
+grep -q "imu.txt:2" "$T/err" || fail "malformed IMU: message lacks file:line: $(cat "$T/err")"
+[ ! -e "$T/o.csv" ] && [ ! -e "$T/o.csv.partial" ] || fail "partial output left"
+
+# 2. wrong type in the config -> exit 2 naming the key and its line
+printf 'imu_errors:\n  gyro_arw_deg_sqrt_h: lots\n' > "$T/bad.yaml"
+"$DGPOS" integrate --config "$T/bad.yaml" --imu "$T/imu.txt" --gnss "$T/gnss.txt" --out "$T/o.csv" -q 2> "$T/err"; rc=$?
+[ $rc -eq 2 ] || fail "bad config: exit $rc"
+grep -q "bad.yaml:2" "$T/err" || fail "bad config: no FILE:LINE: $(cat "$T/err")"
+grep -q "gyro_arw_deg_sqrt_h" "$T/err" || fail "bad config: key not named"
+
+# 3. tight coupling refused with a usage error
+"$DGPOS" integrate --mode tc --imu "$T/imu.txt" --gnss "$T/gnss.txt" --out "$T/o.csv" -q $NOISE 2> "$T/err"; rc=$?
+[ $rc -eq 2 ] || fail "--mode tc: exit $rc"
+
+# 4. invalid option value -> Validate message, exit 2
+"$DGPOS" integrate --imu "$T/imu.txt" --gnss "$T/gnss.txt" --out "$T/o.csv" -q $NOISE \
+  --set filter.propagation_interval_s=-1 2> "$T/err"; rc=$?
+[ $rc -eq 2 ] || fail "negative propagation interval: exit $rc"
+grep -q "propagation_interval_s" "$T/err" || fail "Validate message lacks the key: $(cat "$T/err")"
+
+# 5. real data (skipped without ../shared)
+G="$SHARED/data/drive-0708/converted/gnss_rtk.txt"
+if [ -f "$G" ]; then
+  awk '{ s = $1; k = int((s - 243326) / 60); if (s >= 243326 && s - 243326 - 60 * k < 15) next; print }' "$G" > "$T/cut.txt"
+  "$DGPOS" integrate --config "$SRC/configs/drive-0708.yaml" --gnss "$T/cut.txt" --gnss-format kfgins \
+    --out "$T/s.csv" --forward-out "$T/f.csv" --log "$T/log.csv" -q || fail "drive-0708 run failed"
+  n=$(grep -vc '^#' "$T/s.csv")
+  [ "$n" -gt 54000 ] || fail "drive-0708: only $n lines"
+  head -5 "$T/s.csv" | grep -q "GPS time" || fail "drive-0708: no time-scale comment"
+  head -20 "$T/s.csv" | grep -q "sd_heading_deg" || fail "drive-0708: no sd columns"
+  grep -q ",gnss_pos," "$T/log.csv" || fail "drive-0708: log lacks GNSS updates"
+  grep -q ",nhc," "$T/log.csv" || fail "drive-0708: log lacks NHC updates"
+else
+  echo "SKIP drive-0708 part: $G absent"
+fi
+echo PASS
