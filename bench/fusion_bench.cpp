@@ -7,14 +7,19 @@
 #include <filesystem>
 #include <string>
 
+#include "dgpos/core/units.hpp"
 #include "dgpos/fusion/integrate.hpp"
 #include "dgpos/ins/mechanization.hpp"
 #include "dgpos/io/config.hpp"
 #include "dgpos/io/fusion_io.hpp"
 #include "dgpos/io/gnss_solution_io.hpp"
 #include "dgpos/io/imu_io.hpp"
+#include "dgpos/sim/flight.hpp"
+#include "dgpos/sim/scenario.hpp"
 
 namespace {
+
+using namespace dgpos;
 
 struct Drive {
   bool ok = false;
@@ -98,6 +103,43 @@ void BM_LcForwardSmootherNhc(benchmark::State& st) { Integrate(st, true, true); 
 BENCHMARK(BM_LcForward)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LcForwardSmoother)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LcForwardSmootherNhc)->Unit(benchmark::kMillisecond);
+
+// The default simulated thesis flight (50 min, 64 Hz, 20 min static, navigation grade as the
+// simulator models it) with GNSS antenna positions at 1 Hz from the truth: LC forward + smoother.
+void BM_LcSimFlight50min(benchmark::State& st) {
+  static const auto data = [] {
+    sim::Scenario sc = sim::DefaultScenario();
+    sim::FlightSimulation f = sim::SimulateFlight(sc);
+    GnssSolution g;
+    for (size_t k = 0; k < f.truth.records.size(); k += 64) {
+      const TrajectoryRecord& t = f.truth.records[k];
+      GnssFix x{};
+      x.t = t.t;
+      x.lat_rad = t.lat_rad;
+      x.lon_rad = t.lon_rad;
+      x.h_m = t.h_m;
+      x.sd_enu_m = Eigen::Vector3d::Constant(0.02);
+      g.fixes.push_back(x);
+    }
+    return std::make_pair(f.imu, g);
+  }();
+  fusion::Options o;
+  o.imu.gyro_arw = 0.002 * kDegPerSqrtHour;
+  o.imu.accel_vrw = 0.03 * kMpsPerSqrtHour;
+  o.imu.gyro_bias_sd = 0.01 * kDegPerHour;
+  o.imu.accel_bias_sd = 50 * kMicroG;
+  o.states.time_offset = true;  // the simulated sensor has an output delay
+  for (auto _ : st) {
+    auto r = fusion::IntegrateLooselyCoupled(data.first, data.second, o);
+    if (!r) {
+      st.SkipWithError(r.error().Message().c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(r.value().smoothed.records.data());
+  }
+  st.counters["imu_epochs"] = static_cast<double>(data.first.size());
+}
+BENCHMARK(BM_LcSimFlight50min)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -75,8 +75,9 @@ UpdateResult ErrorStateKf::Update(const Eigen::VectorXd& z, const Eigen::MatrixX
   }
   const Eigen::MatrixXd K = ldlt.solve(PHt.transpose()).transpose();
   r.dx = K * z;
-  const Eigen::MatrixXd IKH = Eigen::MatrixXd::Identity(n(), n()) - K * H;
-  P_ = IKH * P_ * IKH.transpose() + K * R * K.transpose();
+  // P+ = P - K S K^T = P - K (P H^T)^T: equal to the Joseph form for the optimal gain and a
+  // rank-m update instead of two n x n products; symmetrised.
+  P_.noalias() -= K * PHt.transpose();
   P_ = 0.5 * (P_ + P_.transpose());
   return r;
 }

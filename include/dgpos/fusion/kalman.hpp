@@ -39,7 +39,7 @@ class ErrorStateKf {
 
   /// Update with innovation z (measured - predicted in the filter's sign convention, so that
   /// z = H dx + v), Jacobian H and noise R. Gate: accepted when NIS <= `threshold` or
-  /// `force`. On acceptance P is updated in Joseph form and `dx` returned.
+  /// `force`. On acceptance P = P - K S K^T (symmetrised) and `dx` returned.
   UpdateResult Update(const Eigen::VectorXd& z, const Eigen::MatrixXd& H, const Eigen::MatrixXd& R,
                       double threshold, bool force = false);
 
