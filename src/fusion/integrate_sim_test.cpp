@@ -178,5 +178,70 @@ TEST(IntegrateLcSimFlight, InFlightAlignmentConverges) {
   EXPECT_LT(e.head<2>().norm(), 0.1);
 }
 
+// The simulator's full navigation-grade model (LTN-90-100-like: biases, Gauss–Markov, scale,
+// non-orthogonality, 1/f^2 noise, quantization, aliased dither, vibration, 55 ms output delay)
+// through a 15-state + time-offset filter whose noise is inflated to cover the unmodelled
+// terms. The offset state must find the sensor delay (GNSS tag = IMU tag - 0.055 s), and the
+// attitude on the strips must reach the thesis' navigation-grade level (1'–3' azimuth,
+// 30"–60" roll/pitch, thesis 6.4) or better.
+TEST(IntegrateLcSimFlight, FullNavigationGradeModelWithSensorDelay) {
+  static const sim::FlightSimulation f = [] {
+    sim::Scenario sc = sim::DefaultScenario();
+    sc.plan.static_s = 300.0;
+    if (sc.plan.strip_order.size() > 2) sc.plan.strip_order.resize(2);
+    sc.imu = *sim::GradeModel("navigation");
+    return sim::SimulateFlight(sc);
+  }();
+  Options o = NavOptions();
+  o.imu.gyro_arw = 0.01 * kDegPerSqrtHour;
+  o.imu.accel_vrw = 0.05 * kMpsPerSqrtHour;
+  o.imu.gyro_bias_sd = 0.01 * kDegPerHour;
+  o.imu.accel_bias_sd = 50 * kMicroG;
+  o.states.time_offset = true;
+  o.initial.time_offset_s = 0.1;
+  SimRun run;
+  run.imu = f.imu;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  for (size_t k = 0; k < f.truth.records.size(); k += 64) {
+    const TrajectoryRecord& t = f.truth.records[k];
+    GnssFix g{};
+    g.t = t.t;
+    const Vector3d e(n01(rng), n01(rng), n01(rng));
+    const geodesy::Geodetic a =
+        geodesy::FromEnuOffset({t.lat_rad, t.lon_rad, t.h_m}, t.C_l_b * Flight().l_ba_b + e * 0.02);
+    g.lat_rad = a.lat;
+    g.lon_rad = a.lon;
+    g.h_m = a.h;
+    g.sd_enu_m = Vector3d::Constant(0.02);
+    run.gnss.fixes.push_back(g);
+  }
+  auto res = IntegrateLooselyCoupled(run.imu, run.gnss, o);
+  ASSERT_TRUE(res.ok()) << res.error().Message();
+  const double tau = res.value().final_state.time_offset_s;
+  RecordProperty("time_offset_s", std::to_string(tau));
+  EXPECT_NEAR(tau, -0.055, 0.002);
+  double s_h = 0, s_rp = 0, s_hd = 0;
+  int n = 0;
+  for (const sim::StripWindow& w : f.strips) {
+    for (const TrajectoryRecord& r : res.value().smoothed.records) {
+      if (r.t < w.start || r.t > w.end) continue;
+      const auto e = Errors(r);
+      s_h += e.head<2>().squaredNorm();
+      s_rp += 0.5 * (e(6) * e(6) + e(7) * e(7));
+      s_hd += e(8) * e(8);
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 1000);
+  const double h = std::sqrt(s_h / n), rp = std::sqrt(s_rp / n), hd = std::sqrt(s_hd / n);
+  RecordProperty("strips_smoothed_h_rms_m", std::to_string(h));
+  RecordProperty("strips_smoothed_roll_pitch_rms_arcsec", std::to_string(rp / kArcsec));
+  RecordProperty("strips_smoothed_heading_rms_arcmin", std::to_string(hd / kArcmin));
+  EXPECT_LT(h, 0.05);
+  EXPECT_LT(rp, 30.0 * kArcsec);
+  EXPECT_LT(hd, 1.0 * kArcmin);
+}
+
 }  // namespace
 }  // namespace dgpos::fusion
