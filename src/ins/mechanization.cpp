@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "dgpos/core/error.hpp"
 #include "dgpos/core/rotation.hpp"
 #include "dgpos/geodesy/wgs84.hpp"
 
@@ -65,7 +66,10 @@ bool MechanizerOptions::Validate(std::string* why) const {
 }
 
 Mechanizer::Mechanizer(const NavState& initial, const MechanizerOptions& options)
-    : state_(initial), options_(options) {}
+    : state_(initial), options_(options) {
+  std::string why;
+  DGPOS_CHECK(options_.Validate(&why));  // programmer error: validate user options before
+}
 
 StepStatus Mechanizer::Step(const ImuSample& s) {
   const int64_t dt_ns = s.t - state_.t;
@@ -163,12 +167,37 @@ StepStatus Mechanizer::Step(const ImuSample& s) {
 
 void Mechanizer::CorrectPosition(const Eigen::Vector3d& d_enu_m) {
   const geodesy::Radii r = geodesy::RadiiOfCurvature(state_.lat);
-  state_.lat += d_enu_m.y() / (r.M + state_.h);
+  const double dlat = d_enu_m.y() / (r.M + state_.h);
   state_.lon += d_enu_m.x() / ((r.N + state_.h) * std::cos(state_.lat));
+  state_.lat += dlat;
   state_.h += d_enu_m.z();
+  prev_lat_ += dlat;
+  prev_h_ += d_enu_m.z();
 }
 
 void Mechanizer::CorrectAttitude(const Eigen::Vector3d& rot_l) { state_.C_l_b = ExpSO3(rot_l) * state_.C_l_b; }
+
+NavState NavStateFromRecord(const TrajectoryRecord& r) {
+  NavState s;
+  s.t = r.t;
+  s.lat = r.lat_rad;
+  s.lon = r.lon_rad;
+  s.h = r.h_m;
+  s.v_eb_l = r.v_eb_l;
+  s.C_l_b = r.C_l_b;
+  return s;
+}
+
+TrajectoryRecord RecordFromNavState(const NavState& s) {
+  TrajectoryRecord r;
+  r.t = s.t;
+  r.lat_rad = s.lat;
+  r.lon_rad = s.lon;
+  r.h_m = s.h;
+  r.v_eb_l = s.v_eb_l;
+  r.C_l_b = s.C_l_b;
+  return r;
+}
 
 std::vector<NavState> MechanizeSeries(const NavState& initial, const ImuSeries& imu, const MechanizerOptions& options,
                                       long* failed_index) {

@@ -12,6 +12,7 @@
 
 #include "dgpos/core/imu.hpp"
 #include "dgpos/core/time.hpp"
+#include "dgpos/core/trajectory.hpp"
 
 namespace dgpos::ins {
 
@@ -87,13 +88,22 @@ class Mechanizer {
   const MechanizerOptions& options() const { return options_; }
 
   /// Replace the whole state (e.g. after a filter update). Keeps the increment history (the
-  /// next step's coning/sculling terms use the previous sample).
-  void SetState(const NavState& s) { state_ = s; }
+  /// next step's coning/sculling terms use the previous sample); the next step's Earth terms
+  /// are then taken at the start instead of the extrapolated mid-point.
+  void SetState(const NavState& s) {
+    state_ = s;
+    have_prev_state_ = false;
+  }
   /// Closed-loop corrections, each ADDED to the state (the filter chooses signs):
   /// position by an offset in the local ENU frame [m] (converted with M+h and (N+h) cos lat),
   void CorrectPosition(const Eigen::Vector3d& d_enu_m);
   /// velocity by dv_l [m/s] (v_eb_l += dv_l),
-  void CorrectVelocity(const Eigen::Vector3d& dv_l) { state_.v_eb_l += dv_l; }
+  /// (The corrections also shift the state one step back, so the mid-point extrapolation of
+  /// the next step is not disturbed by the jump.)
+  void CorrectVelocity(const Eigen::Vector3d& dv_l) {
+    state_.v_eb_l += dv_l;
+    prev_v_eb_l_ += dv_l;
+  }
   /// attitude by a small rotation rot_l [rad] resolved in l: C_l_b <- Exp(rot_l) * C_l_b.
   /// (If the filter's misalignment psi is defined by C_l_b_computed = (I - [psi×]) C_l_b_true,
   /// the correction is rot_l = +psi.)
@@ -120,6 +130,10 @@ class Mechanizer {
   double g_lat0_ = 0.0, g_h0_ = 0.0;
   Eigen::Vector3d g0_ = Eigen::Vector3d::Zero(), dg_dh_ = Eigen::Vector3d::Zero(), dg_dlat_ = Eigen::Vector3d::Zero();
 };
+
+/// NavState of a trajectory record (sd dropped) and back (no sd).
+NavState NavStateFromRecord(const TrajectoryRecord& r);
+TrajectoryRecord RecordFromNavState(const NavState& s);
 
 /// Convenience: mechanize a whole series from `initial` (whose t must be before the first
 /// sample, or equal to it, in which case the first sample only sets the time). Returns one
