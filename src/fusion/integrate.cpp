@@ -58,25 +58,11 @@ Matrix3d LevelledAttitude(const Vector3d& up_b, double heading) {
 
 double HeadingOf(const Matrix3d& C_l_b) { return RollPitchHeadingFromC_l_b(C_l_b).heading; }
 
-TrajectoryRecord ToRecord(const FilterState& x) {
-  TrajectoryRecord r;
-  r.t = x.t;
-  r.lat_rad = x.lat;
-  r.lon_rad = x.lon;
-  r.h_m = x.h;
-  r.v_eb_l = x.v_eb_l;
-  r.C_l_b = x.C_l_b;
-  return r;
-}
+TrajectoryRecord ToRecord(const FilterState& x) { return ins::RecordFromNavState(x); }
 
 FilterState FromRecord(const TrajectoryRecord& r) {
   FilterState x;
-  x.t = r.t;
-  x.lat = r.lat_rad;
-  x.lon = r.lon_rad;
-  x.h = r.h_m;
-  x.v_eb_l = r.v_eb_l;
-  x.C_l_b = r.C_l_b;
+  static_cast<ins::NavState&>(x) = ins::NavStateFromRecord(r);
   return x;
 }
 
