@@ -173,7 +173,7 @@ TEST(IntegrateLcDrive0708, FifteenSecondOutagesEverySixtySeconds) {
   const double smo = HorizontalRms(r.value().smoothed, inside, d.cfg.options.l_ba_b);
   RecordProperty("forward_h_rms_m", std::to_string(fwd));
   RecordProperty("smoothed_h_rms_m", std::to_string(smo));
-  // KF-GINS (forward, 21 states) shows 5.5 m here; measured 1.25 m forward, 0.16 m smoothed.
+  // KF-GINS (forward, 21 states) shows 5.5 m here; measured 1.39 m forward, 0.16 m smoothed.
   EXPECT_LT(fwd, 2.0);
   EXPECT_LT(smo, 0.3);
 }
