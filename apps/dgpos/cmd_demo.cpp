@@ -73,7 +73,10 @@ DGPOS_COMMAND("demo", "Simulate the bundled Cologne mission (thesis ch. 7) and p
     auto c = io::Config::Load(sum.mission_yaml);
     if (!c) throw DataError(c.error());
     io::Config cfg = c.value();
-    std::vector<std::string> sets = {"processing.prefilter=" + o->prefilter};
+    // The simulated strips are smooth (no turbulence), which leaves the delay weakly observable
+    // in the attitude (the thesis' Fig. 6.5 method, also reported as delay_attitude_ms); the
+    // lever arm is surveyed, so the perspective-centre residuals give the delay.
+    std::vector<std::string> sets = {"processing.prefilter=" + o->prefilter, "processing.delay_from=positions"};
     sets.insert(sets.end(), o->sets.begin(), o->sets.end());
     auto st = cfg.SetAll(sets);
     if (!st) throw DataError(st.error());

@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# The main job end to end (issue 8): the bundled demo mission, a mission simulated with other
+# site/heading/seed values through `dgpos run`, GNU-parallel batch, the report rendered in
+# headless Chromium, and bad mission input (exit 2 naming FILE:LINE, nothing left behind).
+set -u
+DGPOS=${DGPOS:?}; SRC=${DGPOS_SOURCE_DIR:?}
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+pass=0; fail=0
+ok() { pass=$((pass+1)); }
+bad() { echo "FAIL: $*"; fail=$((fail+1)); }
+py=/usr/bin/python3
+
+# 1. Demo: thresholds of issue 8 (EO position RMS <= 0.15 m horizontal, <= 0.20 m
+# vertical; check-point STD <= 0.3 m per axis), read from summary.json.
+if "$DGPOS" demo --out "$tmp/demo" -q > "$tmp/demo.txt" 2>&1; then ok; else bad "demo exit"; cat "$tmp/demo.txt"; fi
+grep -q "EO minus reference" "$tmp/demo.txt" && ok || bad "demo prints no results table"
+for f in trajectory.csv sbet.out eo.csv eo_pix4d.csv eo_metashape.txt eo_micmac.txt ground.csv checkpoints.csv calib.json summary.json report.html gnss.pos; do
+  [ -s "$tmp/demo/results/$f" ] && ok || bad "demo output $f missing"
+done
+$py - "$tmp/demo/results/summary.json" <<'PY' && ok || bad "demo accuracy"
+import json, sys
+s = json.load(open(sys.argv[1]))
+st = {x["name"]: x["figures"] for x in s["stages"]}
+v = st["eo"]["vs_reference"]; c = st["georef"]["checkpoints"]
+hz = (v["east_m"]["rms"] ** 2 + v["north_m"]["rms"] ** 2) ** 0.5
+checks = [("EO horizontal rms", hz, 0.15),
+          ("EO height rms", v["height_m"]["rms"], 0.20), ("cp E std", c["de_m"]["std"], 0.3),
+          ("cp N std", c["dn_m"]["std"], 0.3), ("cp H std", c["dh_m"]["std"], 0.3),
+          ("delay error ms", abs(st["calibrate"]["delay_ms"] - 85.0), 5.0)]
+bad = [f"{n} = {x:.4f} > {t}" for n, x, t in checks if not x <= t]
+print("demo:", ", ".join(f"{n} {x:.3f}" for n, x, t in checks))
+sys.exit(1 if bad else print("\n".join(bad)) or 0)
+PY
+if command -v chromium >/dev/null 2>&1; then
+  bash "$SRC/scripts/check-report.sh" "$tmp/demo/results/report.html" && ok || bad "report does not render cleanly"
+elif [ "${CI:-}" = true ]; then bad "chromium missing in CI"; else echo "note: chromium absent, report render not checked"; fi
+
+# 2. Another site, heading and seed through `dgpos simulate` + `dgpos run`.
+"$DGPOS" simulate -q --set seed=11 --set site.lat_deg=46.5 --set site.lon_deg=7.4 --set strips.heading_deg=0 \
+  --out "$tmp/alps" > /dev/null 2>&1 && ok || bad "simulate with --set"
+"$DGPOS" run -q "$tmp/alps/mission.yaml" --out "$tmp/alps-out" > "$tmp/alps.txt" 2>&1 && ok || { bad "run alps"; cat "$tmp/alps.txt"; }
+$py - "$tmp/alps-out/summary.json" <<'PY' && ok || bad "alps accuracy"
+import json, sys
+s = json.load(open(sys.argv[1])); st = {x["name"]: x["figures"] for x in s["stages"]}
+t = st["truth"]; c = st["georef"]["checkpoints"]
+print("alps: truth rms E/N/U %.3f %.3f %.3f m, heading %.1f\"; cp std %.3f %.3f %.3f m" % (
+    t["east_m"]["rms"], t["north_m"]["rms"], t["up_m"]["rms"], t["heading_arcsec"]["rms"],
+    c["de_m"]["std"], c["dn_m"]["std"], c["dh_m"]["std"]))
+ok = t["east_m"]["rms"] < 0.3 and t["north_m"]["rms"] < 0.3 and t["heading_arcsec"]["rms"] < 60 and max(
+    c["de_m"]["std"], c["dn_m"]["std"], c["dh_m"]["std"]) < 1.0
+sys.exit(0 if ok else 1)
+PY
+
+# 3. Batch through GNU parallel: two missions, one folder each.
+printf '%s\n%s\n' "$tmp/demo/mission/mission.yaml" "$tmp/alps/mission.yaml" > "$tmp/list.txt"
+"$DGPOS" batch "$tmp/list.txt" --out "$tmp/batch" -j 2 > "$tmp/batch.txt" 2>&1 && ok || { bad "batch"; cat "$tmp/batch.txt"; }
+[ -s "$tmp/batch/mission/summary.json" ] && [ -s "$tmp/batch/alps/summary.json" ] && ok || bad "batch outputs"
+
+# 4. Bad mission input: exit 2, FILE:LINE, nothing written under the output folder.
+printf 'imu:\n  file: [unclosed\n' > "$tmp/bad.yaml"
+"$DGPOS" run "$tmp/bad.yaml" --out "$tmp/bad-out" 2> "$tmp/err"; rc=$?
+[ $rc -eq 2 ] && grep -q "bad.yaml:" "$tmp/err" && ok || { bad "unreadable YAML rc=$rc"; cat "$tmp/err"; }
+sed 's/^  file: imu.txt/  file: imu_missing.txt/' "$tmp/alps/mission.yaml" > "$tmp/alps/missing.yaml"
+"$DGPOS" run "$tmp/alps/missing.yaml" --out "$tmp/miss-out" 2> "$tmp/err"; rc=$?
+[ $rc -eq 2 ] && grep -q "imu_missing.txt" "$tmp/err" && ok || { bad "missing IMU rc=$rc"; cat "$tmp/err"; }
+[ -z "$(ls -A "$tmp/miss-out" 2>/dev/null)" ] && ok || bad "partial output left after a failed run"
+head -c 2000000 "$tmp/alps/imu.txt" | head -c -7 > "$tmp/alps/imu_cut.txt"
+sed 's/^  file: imu.txt/  file: imu_cut.txt/' "$tmp/alps/mission.yaml" > "$tmp/alps/cut.yaml"
+"$DGPOS" run "$tmp/alps/cut.yaml" --out "$tmp/cut-out" 2> "$tmp/err"; rc=$?
+[ $rc -eq 2 ] && grep -qE "imu_cut.txt:[0-9]+:" "$tmp/err" && ok || { bad "truncated IMU rc=$rc"; cat "$tmp/err"; }
+printf 'mission: {name: x}\nimu: {file: imu.txt}\nunknown_key: 1\n' > "$tmp/alps/unk.yaml"
+"$DGPOS" run "$tmp/alps/unk.yaml" --out "$tmp/unk-out" 2> "$tmp/err"; rc=$?
+[ $rc -eq 2 ] && grep -q "unk.yaml:3" "$tmp/err" && ok || { bad "unknown key rc=$rc"; cat "$tmp/err"; }
+
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
