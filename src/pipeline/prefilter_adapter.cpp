@@ -9,7 +9,7 @@
 namespace dgpos::pipeline {
 
 Result<ImuSeries> RunPrefilterStage(const ImuSeries& imu, const std::string& method, const std::string& config_path,
-                                    const ProgressFn& progress, MissionReportData* rep) {
+                                    double static_s, const ProgressFn& progress, MissionReportData* rep) {
   PrefilterOptions o;
   if (!config_path.empty()) {
     auto c = io::Config::Load(config_path);
@@ -20,6 +20,11 @@ Result<ImuSeries> RunPrefilterStage(const ImuSeries& imu, const std::string& met
     o.stop_weight = 1.0;
   }
   o.method = method;
+  // Butterworth is the thesis' bad example because commercial designs run it causally
+  // (non-linear phase, Table 3.2); run it so unless a config says otherwise.
+  if (method == "butterworth" && config_path.empty()) o.phase = "causal";
+  // Spike windows come from the static data (thesis 3.1), not from the flight's motion.
+  if (static_s > 0 && o.dither_static_s == 0) o.dither_static_s = static_s;
   std::string why;
   if (!o.Validate(&why)) return Error{config_path, 0, "prefilter", why};
   PrefilterResult r = RunPrefilter(imu, o, progress);

@@ -145,7 +145,10 @@ Result<MissionResult> RunMission(const MissionConfig& m, const std::string& out_
     const ImuSeries* imu_used = &imu;
     if (m.prefilter != "none") {
       stage("prefilter", [&](StageRecord& r, const ProgressFn& p) {
-        auto out = RunPrefilterStage(imu, m.prefilter, m.prefilter_config, p, &rep);
+        double static_s = 0.0;
+        if (m.static_window_sow && std::abs(imu.samples.front().t.Sow() - m.static_window_sow->first) < 60.0)
+          static_s = m.static_window_sow->second - imu.samples.front().t.Sow();
+        auto out = RunPrefilterStage(imu, m.prefilter, m.prefilter_config, static_s, p, &rep);
         imu_filtered = Take(std::move(out));
         imu_used = &imu_filtered;
         r.figures["method"] = m.prefilter;

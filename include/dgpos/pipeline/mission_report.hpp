@@ -62,8 +62,9 @@ std::string RenderMissionReport(const MissionReportData& d);
 nlohmann::json MissionConfigJson(const MissionConfig& m);
 
 /// Prefilter the IMU with `method` (see MissionConfig::prefilter) and the optional YAML
-/// config; fills the spectra and noise tracks of `rep`.
+/// config; `static_s` > 0: the leading static span [s] where dither spikes are identified
+/// (thesis 3.1). Fills the spectra and noise tracks of `rep`.
 Result<ImuSeries> RunPrefilterStage(const ImuSeries& imu, const std::string& method, const std::string& config_path,
-                                    const ProgressFn& progress, MissionReportData* rep);
+                                    double static_s, const ProgressFn& progress, MissionReportData* rep);
 
 }  // namespace dgpos::pipeline
