@@ -27,9 +27,18 @@ std::vector<double> DesignLowpass(const PrefilterOptions& o, double fs) {
     signal::ParseWindow(m, &w);
     return signal::FirWin(taps, o.cutoff_hz, fs, w, o.kaiser_beta);
   }
-  if (m == "remez")
-    return signal::Remez(taps, {0.0, o.cutoff_hz, o.cutoff_hz + o.transition_hz, fs / 2}, {1.0, 0.0},
-                         {o.pass_weight, o.stop_weight}, fs);
+  if (m == "remez") {
+    // An equiripple design has its pass-band ripple at DC too (order 120, 8 Hz at 64 Hz:
+    // gain 0.99996). On raw increments that is a 36 ppm scale-factor error on every sensor,
+    // which costs ~20" of heading per 180-deg turn: the stage scales the taps to unit DC gain
+    // (`dgpos fir` keeps scipy's exact design).
+    std::vector<double> h = signal::Remez(taps, {0.0, o.cutoff_hz, o.cutoff_hz + o.transition_hz, fs / 2}, {1.0, 0.0},
+                                          {o.pass_weight, o.stop_weight}, fs);
+    double sum = 0.0;
+    for (double v : h) sum += v;
+    for (double& v : h) v /= sum;
+    return h;
+  }
   return signal::LsThesis(taps, o.cutoff_hz, o.cutoff_hz + o.transition_hz, fs, o.pass_weight, o.stop_weight);
 }
 
