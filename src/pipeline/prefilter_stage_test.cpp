@@ -88,7 +88,7 @@ TEST(Prefilter, LowPassMethodsRemoveTheStopBandAndKeepThePassBand) {
   for (const std::string m : {"bartlett", "hann", "hamming", "blackman", "kaiser", "remez", "ls", "butterworth"}) {
     PrefilterOptions o;
     o.method = m;
-    if (m == "remez") o.stop_weight = 10;
+    if (m == "remez") o.pass_weight = 100;  // the shipped configs/prefilter.yaml weights
     if (m == "ls") o.pass_weight = 100;
     const PrefilterResult r = RunPrefilter(in, o);
     ASSERT_EQ(r.imu.size(), in.size()) << m;
