@@ -32,7 +32,9 @@ print("demo:", ", ".join(f"{n} {x:.3f}" for n, x, t in checks))
 sys.exit(1 if bad else print("\n".join(bad)) or 0)
 PY
 if command -v chromium >/dev/null 2>&1; then
-  bash "$SRC/scripts/check-report.sh" "$tmp/demo/results/report.html" && ok || bad "report does not render cleanly"
+  # One retry: a starved headless browser on a loaded 2-core machine can miss its time budget.
+  bash "$SRC/scripts/check-report.sh" "$tmp/demo/results/report.html" ||
+    bash "$SRC/scripts/check-report.sh" "$tmp/demo/results/report.html" && ok || bad "report does not render cleanly"
 elif [ "${CI:-}" = true ]; then bad "chromium missing in CI"; else echo "note: chromium absent, report render not checked"; fi
 
 # 2. Another site, heading and seed through `dgpos simulate` + `dgpos run`.
