@@ -1,5 +1,6 @@
 #include "dgpos/pipeline/mission_report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -7,6 +8,7 @@
 #include "dgpos/core/units.hpp"
 #include "dgpos/geodesy/projection.hpp"
 #include "dgpos/geodesy/wgs84.hpp"
+#include "dgpos/gnss/adop.hpp"
 #include "dgpos/report/html_report.hpp"
 
 namespace dgpos::pipeline {
@@ -57,7 +59,16 @@ std::string RenderMissionReport(const MissionReportData& d) {
   std::vector<std::vector<std::string>> rows;
   double total = 0;
   for (const auto& s : d.stages) {
-    rows.push_back({s.name, F(s.seconds, 3), s.figures.dump()});
+    // Scalar figures only (nested statistics are in summary.json and the sections below).
+    std::string fig;
+    for (auto it = s.figures.begin(); it != s.figures.end(); ++it) {
+      if (it.value().is_structured()) continue;
+      std::string v = it.value().is_number_float() ? F(it.value().get<double>(), 3)
+                      : it.value().is_string()     ? it.value().get<std::string>()
+                                                   : it.value().dump();
+      fig += (fig.empty() ? "" : ", ") + it.key() + " = " + v;
+    }
+    rows.push_back({s.name, F(s.seconds, 3), fig});
     total += s.seconds;
   }
   rows.push_back({"total", F(total, 3), ""});
@@ -117,12 +128,36 @@ std::string RenderMissionReport(const MissionReportData& d) {
     r.AddHeading("GNSS");
     r.AddChart("Satellites and fix status (1 fixed, 2 float, 5 single)", "t [s]", "", t, {"satellites", "quality"}, {ns, q});
     r.AddChart("GNSS horizontal 1-sigma", "t [s]", "[m]", t, {"sd horizontal"}, {sdh}, true);
+    // ADOP (thesis ch. 5) for the mission's typical satellite count: GPS only and INS-aided
+    // with navigation- and tactical-grade Table 5.1 parameters (good geometry).
+    std::vector<int> counts;
+    for (const auto& f : G) counts.push_back(f.num_sats);
+    std::nth_element(counts.begin(), counts.begin() + counts.size() / 2, counts.end());
+    const int nsat = std::clamp(counts[counts.size() / 2], 4, 12);
+    gnss::AdopOptions ao;
+    ao.num_sats = nsat;
+    ao.epochs = 30;
+    ao.imu = gnss::ImuGrade::kNavigation;
+    const auto nav = gnss::ComputeAdop(ao);
+    ao.imu = gnss::ImuGrade::kTactical;
+    const auto tac = gnss::ComputeAdop(ao);
+    std::vector<double> te, a_gps, a_nav, a_tac;
+    for (size_t i = 0; i < nav.size() && i < tac.size(); ++i) {
+      te.push_back(nav[i].t_s);
+      a_gps.push_back(nav[i].adop_gps);
+      a_nav.push_back(nav[i].adop);
+      a_tac.push_back(tac[i].adop);
+    }
+    if (!te.empty())
+      r.AddChart("ADOP with " + std::to_string(nsat) + " satellites (the mission's median; thesis Figs 5.2-5.3)",
+                 "t [s]", "ADOP [cycles]", te, {"GPS only", "navigation-grade INS", "tactical-grade INS"},
+                 {a_gps, a_nav, a_tac}, true);
   }
 
   for (const auto& s : d.spectra) {
     if (s.f_hz.empty()) continue;
     r.AddHeading("IMU spectrum: " + s.label, 3);
-    r.AddChart("Amplitude spectrum, " + s.label, "f [Hz]", "amplitude", s.f_hz,
+    r.AddChart("Power spectral density, " + s.label, "f [Hz]", "PSD [unit^2/Hz]", s.f_hz,
                {"gyro x", "gyro y", "gyro z", "accel x", "accel y", "accel z"}, s.amplitude, true);
   }
   for (const auto& n : d.noise) {

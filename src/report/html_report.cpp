@@ -110,7 +110,7 @@ void HtmlReport::AddXyPlot(const std::string& title, const std::string& x_label,
   if (npts == 0) throw std::invalid_argument("plot '" + title + "': no data");
   if (x1 - x0 < 1e-12) { x0 -= 1; x1 += 1; }
   if (y1 - y0 < 1e-12) { y0 -= 1; y1 += 1; }
-  const double W = 860, H = equal_axes ? std::clamp(860 * (y1 - y0) / (x1 - x0), 200.0, 700.0) : 400, m = 60;
+  const double W = 860, H = equal_axes ? std::clamp(860 * (y1 - y0) / (x1 - x0), 200.0, 700.0) : 400, m = 80;
   double sx = (W - 2 * m) / (x1 - x0), sy = (H - 2 * m) / (y1 - y0);
   if (equal_axes) sx = sy = std::min(sx, sy);
   auto X = [&](double v) { return m + (v - x0) * sx; };
@@ -122,9 +122,9 @@ void HtmlReport::AddXyPlot(const std::string& title, const std::string& x_label,
          "\" fill=\"none\" stroke=\"#888\"/>";
   for (int k = 0; k <= 4; ++k) {  // axis ticks
     const double xv = x0 + (x1 - x0) * k / 4, yv = y0 + (y1 - y0) * k / 4;
-    std::snprintf(b, sizeof b, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\" text-anchor=\"middle\">%.6g</text>", X(xv), H - m + 16, xv);
+    std::snprintf(b, sizeof b, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\" text-anchor=\"middle\">%.8g</text>", X(xv), H - m + 16, xv);
     svg += b;
-    std::snprintf(b, sizeof b, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\" text-anchor=\"end\">%.6g</text>", m - 4, Y(yv) + 4, yv);
+    std::snprintf(b, sizeof b, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\" text-anchor=\"end\">%.8g</text>", m - 4, Y(yv) + 4, yv);
     svg += b;
   }
   svg += "<text x=\"" + Num(W / 2) + "\" y=\"" + Num(H - 14) + "\" text-anchor=\"middle\" font-size=\"12\">" + Escape(x_label) + "</text>";
@@ -163,7 +163,7 @@ std::string HtmlReport::Render() const {
   std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + Escape(title_) + "</title>\n<style>";
   h += kDygraphsCss;
   h += "\nbody{font-family:sans-serif;max-width:980px;margin:1em auto;color:#222}table{border-collapse:collapse;margin:.5em 0}"
-       "td,th{border:1px solid #bbb;padding:2px 8px;font-size:13px;text-align:right}th{background:#eee}"
+       "td,th{border:1px solid #bbb;padding:2px 8px;font-size:13px;text-align:right;overflow-wrap:anywhere}th{background:#eee}"
        ".chart{margin:1em 0}.ctitle{font-weight:bold;margin-bottom:4px}.note{background:#fff7e0;border-left:4px solid #e0a000;padding:6px}"
        "</style>\n<script>";
   h += kDygraphsJs;
