@@ -21,7 +21,7 @@
 
 namespace {
 struct Opts {
-  std::string out = "out/demo", data = DGPOS_DATA_DIR, prefilter = "none";
+  std::string out = "out/demo", data = DGPOS_DATA_DIR, prefilter = "ls+denoise";  // the thesis' best
   std::vector<std::string> sets, scenario_sets;
 };
 }  // namespace
