@@ -82,28 +82,6 @@ class Staging {
   std::string out_, dir_;
 };
 
-GnssSolution SolutionFromRtk(const std::vector<gnss::RtkEpochResult>& r) {
-  GnssSolution s;
-  for (const auto& e : r) {
-    if (e.quality == 0) continue;
-    const geodesy::Geodetic g = geodesy::GeodeticFromEcef(e.r_e);
-    GnssFix f;
-    f.t = e.t;
-    f.lat_rad = g.lat;
-    f.lon_rad = g.lon;
-    f.h_m = g.h;
-    const Eigen::Matrix3d C_l_e = geodesy::C_e_l(g.lat, g.lon).transpose();
-    const Eigen::Matrix3d P = C_l_e * e.cov_r_e * C_l_e.transpose();
-    f.sd_enu_m = P.diagonal().cwiseMax(0.0).cwiseSqrt();
-    f.v_enu_mps = C_l_e * e.v_e;
-    f.quality = e.quality;
-    f.num_sats = e.num_sats;
-    f.ratio = e.ratio;
-    s.fixes.push_back(f);
-  }
-  return s;
-}
-
 }  // namespace
 
 Result<MissionResult> RunMission(const MissionConfig& m, const std::string& out_dir, const RunOptions& opt) {
@@ -171,9 +149,8 @@ Result<MissionResult> RunMission(const MissionConfig& m, const std::string& out_
         gnss::RtkOptions ro;
         ro.direction = gnss::RtkDirection::kCombined;
         const auto sol = gnss::ProcessRtk(rover, base, nav, *m.base_xyz_m, ro, p);
-        gnss = SolutionFromRtk(sol);
-        GnssSolution all = gnss;
-        Ok(io::WriteRtklibPos(st("gnss.pos"), all, "dgpos rtk (combined forward/backward)"));
+        gnss = gnss::ToGnssSolution(sol);
+        Ok(io::WriteRtklibPos(st("gnss.pos"), gnss, "dgpos rtk (combined forward/backward)"));
         rep.rtk = sol;
         r.figures["rover_epochs"] = rover.epochs.size();
       }
