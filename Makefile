@@ -28,7 +28,7 @@ bench: build
 
 # ASan + UBSan build of the unit tests.
 sanitize: deps
-	@cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1" -DDGPOS_SANITIZE=ON -DDGPOS_BUILD_BENCH=OFF > build-asan.cmake.log 2>&1 || (cat build-asan.cmake.log; exit 1)
+	@cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" -DDGPOS_SANITIZE=ON -DDGPOS_BUILD_BENCH=OFF > build-asan.cmake.log 2>&1 || (cat build-asan.cmake.log; exit 1)
 	@cmake --build build-asan -j $(JOBS)
 	@cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS) -L unit -LE slow --timeout 900
 
@@ -36,7 +36,7 @@ sanitize: deps
 FUZZ_SECONDS ?= 30
 fuzz:
 	@DGPOS_WITH_FUZZ=1 bash scripts/install-deps.sh
-	@CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1" -DDGPOS_FUZZ=ON -DDGPOS_BUILD_TESTS=OFF > build-fuzz.cmake.log 2>&1 || (cat build-fuzz.cmake.log; exit 1)
+	@CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" -DDGPOS_FUZZ=ON -DDGPOS_BUILD_TESTS=OFF > build-fuzz.cmake.log 2>&1 || (cat build-fuzz.cmake.log; exit 1)
 	@cmake --build build-fuzz -j $(JOBS) --target fuzzers
 	@bash scripts/run-fuzzers.sh build-fuzz $(FUZZ_SECONDS)
 
