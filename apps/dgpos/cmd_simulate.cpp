@@ -30,7 +30,7 @@ void Check(const dgpos::Result<bool>& r) {
 nlohmann::json TimeJson(dgpos::GpsTime t) { return {{"gps_week", t.Week()}, {"gps_sow", t.Sow()}}; }
 }  // namespace
 
-DGPOS_COMMAND("simulate", "Simulate a flight: truth trajectory and IMU data of a grade (docs/simulator.md)",
+DGPOS_COMMAND("simulate", "Simulate a complete mission: flight, IMU of a grade, GNSS RINEX, photo block, mission.yaml",
               [](CLI::App& sub) {
   auto o = std::make_shared<Opts>();
   sub.add_option("scenario", o->scenario, "Scenario YAML (default: the thesis Cologne flight)");
