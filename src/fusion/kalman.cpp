@@ -52,10 +52,22 @@ double ChiSquareQuantile(double p, int dof) {
 }
 
 void ErrorStateKf::Predict(const Eigen::MatrixXd& Phi, const Eigen::MatrixXd& Qd) {
-  // Coefficient-based products: faster than blocked GEMM at these sizes (n <= 25).
-  const Eigen::MatrixXd PhiP = Phi.lazyProduct(P_);
-  P_ = PhiP.lazyProduct(Phi.transpose()) + Qd;
-  P_ = 0.5 * (P_ + P_.transpose());
+  const int m = static_cast<int>(Phi.rows());
+  if (m == n()) {
+    // Coefficient-based products: faster than blocked GEMM at these sizes (n <= 25).
+    const Eigen::MatrixXd PhiP = Phi.lazyProduct(P_);
+    P_ = PhiP.lazyProduct(Phi.transpose()) + Qd;
+    P_ = 0.5 * (P_ + P_.transpose());
+    return;
+  }
+  // Augmented states beyond the first m are random constants (transition I): only the
+  // leading block and the cross terms change, P_ii = Phi P_ii Phi^T + Qd, P_ia = Phi P_ia.
+  const int a = n() - m;
+  const Eigen::MatrixXd Pii = Phi.lazyProduct(P_.topLeftCorner(m, m)).lazyProduct(Phi.transpose()) + Qd;
+  P_.topLeftCorner(m, m) = 0.5 * (Pii + Pii.transpose());
+  const Eigen::MatrixXd Pia = Phi * P_.topRightCorner(m, a);
+  P_.topRightCorner(m, a) = Pia;
+  P_.bottomLeftCorner(a, m) = Pia.transpose();
 }
 
 UpdateResult ErrorStateKf::Update(const Eigen::VectorXd& z, const Eigen::MatrixXd& H, const Eigen::MatrixXd& R,

@@ -54,5 +54,25 @@ TEST(ErrorStateKf, GateRejectsAndLeavesPUnchanged) {
   EXPECT_TRUE(f.forced);
 }
 
+
+// Augmented random-constant states (tight coupling's ambiguities): Predict with the leading
+// m x m Phi equals the full product with blkdiag(Phi, I) and blkdiag(Qd, 0).
+TEST(ErrorStateKf, AugmentedConstantStatesMatchFullTransition) {
+  const int m = 4, a = 3;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Random(m + a, m + a);
+  ErrorStateKf kf(m + a);
+  kf.P() = A * A.transpose() + Eigen::MatrixXd::Identity(m + a, m + a);
+  const Eigen::MatrixXd P0 = kf.P();
+  const Eigen::MatrixXd Phi = Eigen::MatrixXd::Identity(m, m) + 0.1 * Eigen::MatrixXd::Random(m, m);
+  Eigen::MatrixXd B = Eigen::MatrixXd::Random(m, m);
+  const Eigen::MatrixXd Qd = 0.01 * B * B.transpose();
+  kf.Predict(Phi, Qd);
+  Eigen::MatrixXd F = Eigen::MatrixXd::Identity(m + a, m + a), Q = Eigen::MatrixXd::Zero(m + a, m + a);
+  F.topLeftCorner(m, m) = Phi;
+  Q.topLeftCorner(m, m) = Qd;
+  const Eigen::MatrixXd expect = F * P0 * F.transpose() + Q;
+  EXPECT_LT((kf.P() - expect).cwiseAbs().maxCoeff(), 1e-12);
+}
+
 }  // namespace
 }  // namespace dgpos::fusion

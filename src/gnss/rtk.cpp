@@ -33,44 +33,6 @@ RtkFilter::RtkFilter(const RtkOptions& opt) : opt_(opt), rover_slip_(opt.slip), 
   P_ = Eigen::MatrixXd::Identity(6, 6);
 }
 
-int RtkFilter::StateIndex(const AmbKey& k) const {
-  for (int i = 0; i < static_cast<int>(amb_.size()); ++i)
-    if (amb_[i] == k) return 6 + i;
-  return -1;
-}
-
-void RtkFilter::RemoveState(int idx) {
-  const int n = static_cast<int>(x_.size());
-  const int keep = n - 1;
-  Eigen::VectorXd x(keep);
-  Eigen::MatrixXd P(keep, keep);
-  std::vector<int> map;
-  for (int i = 0; i < n; ++i)
-    if (i != idx) map.push_back(i);
-  for (int i = 0; i < keep; ++i) {
-    x(i) = x_(map[i]);
-    for (int j = 0; j < keep; ++j) P(i, j) = P_(map[i], map[j]);
-  }
-  x_ = x;
-  P_ = P;
-  amb_.erase(amb_.begin() + (idx - 6));
-}
-
-void RtkFilter::AddOrResetAmbiguity(const AmbKey& k, double value_cyc, double sigma) {
-  int idx = StateIndex(k);
-  if (idx < 0) {
-    const int n = static_cast<int>(x_.size());
-    x_.conservativeResize(n + 1);
-    P_.conservativeResize(n + 1, n + 1);
-    amb_.push_back(k);
-    idx = n;
-  }
-  x_(idx) = value_cyc;
-  P_.row(idx).setZero();
-  P_.col(idx).setZero();
-  P_(idx, idx) = sigma * sigma;
-}
-
 void RtkFilter::Predict(double dt) {
   const double adt = std::abs(dt);
   if (opt_.mode == RtkMode::kStatic) {
@@ -91,7 +53,7 @@ void RtkFilter::Predict(double dt) {
     P_.block<3, 3>(3, 3) += q * adt * Eigen::Matrix3d::Identity();
   }
   for (int i = 6; i < static_cast<int>(x_.size()); ++i)
-    P_(i, i) += (amb_[i - 6].freq == kIonoFreq ? opt_.iono_process_noise_m2ps : opt_.amb_process_noise_cyc2ps) * adt;
+    P_(i, i) += (amb_.keys()[i - 6].freq == kIonoFreq ? opt_.iono_process_noise_m2ps : opt_.amb_process_noise_cyc2ps) * adt;
 }
 
 RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, const NavData& nav,
@@ -128,23 +90,14 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
   DdEpoch dd = DdEpoch::Build(rover, base, nav, r_base_e, opt_.dd);
   res.num_sats = static_cast<int>(dd.sats().size());
   // Slip flags per SD ambiguity (either receiver).
-  std::set<AmbKey> slipped;
-  auto mark = [&](const ObsEpoch& e, const std::vector<std::array<bool, 2>>& s) {
-    for (size_t i = 0; i < e.sats.size(); ++i)
-      for (int f = 0; f < 2; ++f)
-        if (s[i][f]) slipped.insert(AmbKey{e.sats[i].sat, f});
-  };
-  mark(rover, slips_r);
-  mark(base, slips_b);
+  const std::set<AmbKey> slipped = SlippedAmbiguities(rover, slips_r, base, slips_b);
   // Ambiguity states: add new, reset slipped, drop long-unseen.
   for (const auto& s : dd.sats())
     for (int f = 0; f < 2; ++f) {
       if (!s.has_phase[f]) continue;
       const AmbKey k{s.sat, f};
-      const double init = s.has_code[f] ? (s.sd_phase_m[f] - s.sd_code_m[f]) / Wavelength(f)
-                                        : (s.sd_phase_m[f] - s.sd_code_m[0]) / Wavelength(f);
-      if (StateIndex(k) < 0 || slipped.count(k)) AddOrResetAmbiguity(k, init, opt_.amb_init_sigma_cyc);
-      amb_last_seen_[k] = rover.t;
+      if (StateIndex(k) < 0 || slipped.count(k)) AddOrResetAmbiguity(k, InitialSdAmbiguity(s, f), opt_.amb_init_sigma_cyc);
+      amb_.Touch(k, rover.t);
     }
   const double baseline_m = (x_.head<3>() - r_base_e).norm();
   if (estimate_iono_)
@@ -154,14 +107,9 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
         const double sig = std::max(0.005, opt_.iono_prior_ppm * 1e-6 * baseline_m) / std::max(0.1, std::sin(s.elevation_rad));
         AddOrResetAmbiguity(k, 0.0, sig);
       }
-      amb_last_seen_[k] = rover.t;
+      amb_.Touch(k, rover.t);
     }
-  for (int i = static_cast<int>(amb_.size()) - 1; i >= 0; --i) {
-    const auto it = amb_last_seen_.find(amb_[i]);
-    if (it == amb_last_seen_.end() || std::abs(SecondsBetween(rover.t, it->second)) > opt_.slip.max_gap_s) {
-      RemoveState(6 + i);
-    }
-  }
+  amb_.RemoveUnseen(rover.t, opt_.slip.max_gap_s, &x_, &P_);
 
   // Measurement update (one EKF pass; the model is re-evaluated at the predicted position).
   // Phase outliers (undetected slips) are removed and their ambiguity reset, then redone.
@@ -202,9 +150,7 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
         if (std::abs(v(k)) > std::max(opt_.innovation_gate_m, 6.0 * std::sqrt(S(k, k)))) {
           const DdRow& r = lin.rows[k];
           const AmbKey key = r.amb_sat;
-          const auto& sat = dd.sats()[r.sat_index];
-          const double init = (sat.sd_phase_m[r.freq] - sat.sd_code_m[sat.has_code[r.freq] ? r.freq : 0]) / Wavelength(r.freq);
-          AddOrResetAmbiguity(key, init, opt_.amb_init_sigma_cyc);
+          AddOrResetAmbiguity(key, InitialSdAmbiguity(dd.sats()[r.sat_index], r.freq), opt_.amb_init_sigma_cyc);
           bad = true;
         }
       }
@@ -374,13 +320,7 @@ std::vector<RtkEpochResult> RunPass(const ObsData& rover, const ObsData& base, c
                                     const std::function<void(double)>& progress, double p0, double p1) {
   RtkFilter f(opt);
   std::vector<RtkEpochResult> out;
-  const size_t n = rover.epochs.size();
-  size_t hint = 0;
-  std::vector<std::pair<size_t, int>> pairs;
-  for (size_t i = 0; i < n; ++i) {
-    const int b = PairBase(base, rover.epochs[i].t, opt.max_age_s, &hint);
-    if (b >= 0 && rover.epochs[i].flag <= 1) pairs.push_back({i, b});
-  }
+  std::vector<std::pair<size_t, size_t>> pairs = PairRoverBase(rover, base, opt.max_age_s);
   if (backward) std::reverse(pairs.begin(), pairs.end());
   for (size_t k = 0; k < pairs.size(); ++k) {
     out.push_back(f.Update(rover.epochs[pairs[k].first], base.epochs[pairs[k].second], nav, r_base_e));
@@ -391,6 +331,16 @@ std::vector<RtkEpochResult> RunPass(const ObsData& rover, const ObsData& base, c
 }
 
 }  // namespace
+
+std::vector<std::pair<size_t, size_t>> PairRoverBase(const ObsData& rover, const ObsData& base, double max_age_s) {
+  size_t hint = 0;
+  std::vector<std::pair<size_t, size_t>> pairs;
+  for (size_t i = 0; i < rover.epochs.size(); ++i) {
+    const int b = PairBase(base, rover.epochs[i].t, max_age_s, &hint);
+    if (b >= 0 && rover.epochs[i].flag <= 1) pairs.push_back({i, static_cast<size_t>(b)});
+  }
+  return pairs;
+}
 
 std::vector<RtkEpochResult> CombineForwardBackward(const std::vector<RtkEpochResult>& fwd,
                                                    const std::vector<RtkEpochResult>& bwd) {

@@ -19,7 +19,8 @@
 namespace dgpos::fusion {
 
 /// Kind of a filter update.
-enum class UpdateKind { kGnssPosition, kGnssVelocity, kZupt, kNhc };
+/// kGnssDd: DD code + phase (tight coupling); kAmbHold: fixed DD ambiguities held.
+enum class UpdateKind { kGnssPosition, kGnssVelocity, kZupt, kNhc, kGnssDd, kAmbHold };
 const char* UpdateKindName(UpdateKind k);
 
 /// One line of the filter log: the update's health and the state sigmas after it.
@@ -48,6 +49,19 @@ struct AlignmentReport {
   std::string note;            ///< e.g. why gyrocompassing was not used
 };
 
+/// One GNSS epoch of the tightly coupled filter.
+struct TcEpochInfo {
+  GpsTime t;
+  int num_sats = 0;        ///< common satellites above the mask
+  int num_phase_dd = 0;    ///< DD phase rows used
+  int num_code_dd = 0;
+  bool accepted = false;   ///< DD update passed the gate
+  bool fixed = false;      ///< ratio test passed (held when fix-and-hold)
+  double ratio = 0.0;
+  int ins_slips = 0;       ///< SD ambiguities reset by the INS-predicted slip test
+  int receiver_slips = 0;  ///< reset by the receiver slip detectors (LLI, GF, MW, Doppler)
+};
+
 struct IntegrationResult {
   /// At the IMU rate, IMU centre, with sd. With the time-offset state the records are
   /// expressed in the GNSS time scale (the state at IMU time tag - offset; a comment says so)
@@ -61,6 +75,7 @@ struct IntegrationResult {
   size_t smoother_nodes = 0;
   size_t smoother_bytes = 0;      ///< memory held for the smoother (nodes + nominal records)
   size_t gnss_used = 0, gnss_rejected = 0;
+  std::vector<TcEpochInfo> tc_epochs;  ///< tight coupling only
 };
 
 /// Run the loosely coupled filter over the overlap of `imu` and `gnss`.

@@ -34,7 +34,8 @@ class ErrorStateKf {
   Eigen::MatrixXd& P() { return P_; }
   int n() const { return static_cast<int>(P_.rows()); }
 
-  /// P = Phi P Phi^T + Qd.
+  /// P = Phi P Phi^T + Qd. When P is larger than Phi the trailing states are random
+  /// constants (identity transition, no noise): only the leading block and the cross terms change.
   void Predict(const Eigen::MatrixXd& Phi, const Eigen::MatrixXd& Qd);
 
   /// Update with innovation z (measured - predicted in the filter's sign convention, so that

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 #include <Eigen/Core>
+#include "dgpos/gnss/ambiguity_states.hpp"
 #include "dgpos/gnss/dd_model.hpp"
 #include "dgpos/gnss/ephemeris.hpp"
 #include "dgpos/gnss/observation.hpp"
@@ -96,21 +97,23 @@ class RtkFilter {
  private:
   void Predict(double dt);
   /// SD ambiguity [cycles] (k.freq 0/1) or SD ionosphere [m] (k.freq == kIonoFreq).
-  void AddOrResetAmbiguity(const AmbKey& k, double value_cyc, double sigma);
-  int StateIndex(const AmbKey& k) const;
-  void RemoveState(int idx);
+  void AddOrResetAmbiguity(const AmbKey& k, double value_cyc, double sigma) { amb_.AddOrReset(k, value_cyc, sigma, &x_, &P_); }
+  int StateIndex(const AmbKey& k) const { return amb_.Index(k); }
   RtkOptions opt_;
   Eigen::VectorXd x_;     ///< [r_e(3), v_e(3), SD ambiguities [cycles]]
   Eigen::MatrixXd P_;
-  std::vector<AmbKey> amb_;   ///< ambiguity (or ionosphere, freq == kIonoFreq) of state 6 + i
+  AmbiguityStates amb_{6};   ///< ambiguity (or ionosphere, freq == kIonoFreq) of state 6 + i
   static constexpr int kIonoFreq = -1;
-  std::map<AmbKey, GpsTime> amb_last_seen_;
   bool initialised_ = false;
   bool estimate_iono_ = false;
   int consecutive_fixes_ = 0;
   GpsTime t_prev_;
   SlipDetector rover_slip_, base_slip_;
 };
+
+/// Rover epochs (index, flag <= 1) with the base epoch nearest in time within `max_age_s`
+/// (index), in rover order.
+std::vector<std::pair<size_t, size_t>> PairRoverBase(const ObsData& rover, const ObsData& base, double max_age_s);
 
 /// Whole-file processing: pair rover and base epochs by time tag, run forward, backward or
 /// both and combine (fixed epochs preferred, else covariance-weighted mean).
