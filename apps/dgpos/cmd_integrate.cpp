@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <memory>
+#include <sstream>
 
 #include "command.hpp"
 #include "dgpos/core/units.hpp"
@@ -13,17 +14,36 @@
 #include "dgpos/io/gnss_solution_io.hpp"
 #include "dgpos/io/imu_io.hpp"
 #include "dgpos/io/progress.hpp"
+#include "dgpos/io/rinex.hpp"
 #include "dgpos/io/trajectory_io.hpp"
 
 namespace {
 struct Opts {
-  std::string config, imu, imu_format, gnss, gnss_format, rover, base, nav, mode, out, forward_out, log;
-  std::vector<std::string> sets;
+  std::string config, imu, imu_format, gnss, gnss_format, rover, base, mode, out, forward_out, log, base_xyz;
+  std::vector<std::string> sets, nav;
   bool smooth = false, no_smooth = false, adaptive = false;
 };
+/// "X,Y,Z" [m] -> vector; false unless exactly three comma-separated numbers.
+bool ParseEcef(const std::string& text, Eigen::Vector3d* r) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string tok;
+  while (std::getline(ss, tok, ',')) {
+    try {
+      size_t used = 0;
+      v.push_back(std::stod(tok, &used));
+      if (used != tok.size()) return false;
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+  if (v.size() != 3) return false;
+  *r = Eigen::Vector3d(v[0], v[1], v[2]);
+  return r->norm() > 6.0e6 && r->norm() < 6.5e6;
+}
 }  // namespace
 
-DGPOS_COMMAND("integrate", "INS/GNSS Kalman filter (loosely coupled) with RTS smoothing", [](CLI::App& sub) {
+DGPOS_COMMAND("integrate", "INS/GNSS Kalman filter (loosely or tightly coupled) with RTS smoothing", [](CLI::App& sub) {
   auto o = std::make_shared<Opts>();
   sub.add_option("--config", o->config, "YAML config (configs/drive-0708.yaml is an example)");
   sub.add_option("--imu", o->imu, "IMU file (overrides imu.file)");
@@ -32,7 +52,9 @@ DGPOS_COMMAND("integrate", "INS/GNSS Kalman filter (loosely coupled) with RTS sm
   sub.add_option("--gnss-format", o->gnss_format, "kfgins|rtklib (overrides gnss.format)");
   sub.add_option("--rover", o->rover, "rover RINEX observations (tight coupling)");
   sub.add_option("--base", o->base, "base RINEX observations (tight coupling)");
-  sub.add_option("--nav", o->nav, "RINEX navigation (tight coupling)");
+  sub.add_option("--nav", o->nav, "RINEX navigation (tight coupling, repeatable)");
+  sub.add_option("--base-xyz", o->base_xyz,
+                 "base antenna ECEF X,Y,Z [m] (tight coupling; default tc.base_xyz_m, else the base RINEX APPROX POSITION)");
   sub.add_option("--mode", o->mode, "lc (loosely coupled) | tc (tightly coupled)");
   sub.add_flag("--smooth", o->smooth, "RTS smoothing: --out gets the smoothed trajectory");
   sub.add_flag("--no-smooth", o->no_smooth, "forward filter only");
@@ -64,13 +86,22 @@ DGPOS_COMMAND("integrate", "INS/GNSS Kalman filter (loosely coupled) with RTS sm
     if (o->no_smooth) ic.options.smooth = false;
     if (o->adaptive) ic.options.adaptive.enabled = true;
     if (o->smooth && o->no_smooth) return cli::UsageError("integrate", "--smooth and --no-smooth exclude each other");
-    if (ic.mode == "tc" || !o->rover.empty() || !o->base.empty() || !o->nav.empty())
-      return cli::UsageError("integrate",
-                             "tight coupling (--mode tc, --rover/--base/--nav) is not implemented yet; use --mode lc "
-                             "with a GNSS solution (--gnss)");
-    if (ic.mode != "lc") return cli::UsageError("integrate", "--mode must be lc or tc");
+    if (!o->rover.empty()) ic.rover_file = o->rover;
+    if (!o->base.empty()) ic.base_file = o->base;
+    if (!o->nav.empty()) ic.nav_files = o->nav;
+    if (!o->base_xyz.empty()) {
+      if (!ParseEcef(o->base_xyz, &ic.base_xyz_m))
+        return cli::UsageError("integrate", "--base-xyz must be X,Y,Z in metres near the Earth's surface");
+      ic.has_base_xyz = true;
+    }
+    if (ic.mode != "lc" && ic.mode != "tc") return cli::UsageError("integrate", "--mode must be lc or tc");
+    const bool tc = ic.mode == "tc";
+    if (!tc && (!o->rover.empty() || !o->base.empty() || !o->nav.empty() || !o->base_xyz.empty()))
+      return cli::UsageError("integrate", "--rover/--base/--nav/--base-xyz need --mode tc");
+    if (tc && (ic.rover_file.empty() || ic.base_file.empty() || ic.nav_files.empty()))
+      return cli::UsageError("integrate", "--mode tc needs --rover, --base and --nav (or tc.rover_file, tc.base_file, tc.nav_file)");
     if (ic.imu_file.empty()) return cli::UsageError("integrate", "no IMU file (--imu or imu.file)");
-    if (ic.gnss_file.empty()) return cli::UsageError("integrate", "no GNSS file (--gnss or gnss.file)");
+    if (!tc && ic.gnss_file.empty()) return cli::UsageError("integrate", "no GNSS file (--gnss or gnss.file)");
     if (ic.out_file.empty()) return cli::UsageError("integrate", "no output (--out or output.file)");
     std::string why;
     if (!ic.options.Validate(&why)) return cli::UsageError("integrate", why);
@@ -79,18 +110,48 @@ DGPOS_COMMAND("integrate", "INS/GNSS Kalman filter (loosely coupled) with RTS sm
     ro.gps_week = ic.gps_week;
     auto imu = io::ReadImu(ic.imu_file, ic.imu_format, ro);
     if (!imu) throw DataError(imu.error());
-    auto gnss = io::ReadGnssSolution(ic.gnss_file, ic.gnss_format, ic.gps_week);
-    if (!gnss) throw DataError(gnss.error());
-    spdlog::info("IMU {}: {} samples at {:.1f} Hz; GNSS {}: {} epochs", ic.imu_file, imu.value().size(),
-                 imu.value().nominal_rate_hz, ic.gnss_file, gnss.value().fixes.size());
-
     ProgressBar bar("integrate", !cli::Globals().quiet);
     const auto t0 = std::chrono::steady_clock::now();
-    auto res = fusion::IntegrateLooselyCoupled(imu.value(), gnss.value(), ic.options, bar.fn());
+    Result<fusion::IntegrationResult> res = Error{"", 0, "", ""};
+    std::string gnss_name;
+    if (tc) {
+      auto rover = io::ReadRinexObs(ic.rover_file);
+      if (!rover) throw DataError(rover.error());
+      auto base = io::ReadRinexObs(ic.base_file);
+      if (!base) throw DataError(base.error());
+      gnss::NavData nav;
+      for (const std::string& f : ic.nav_files) {
+        auto nv = io::ReadRinexNav(f);
+        if (!nv) throw DataError(nv.error());
+        io::MergeNav(nv.value(), &nav);
+      }
+      Eigen::Vector3d r_base_e = ic.base_xyz_m;
+      if (!ic.has_base_xyz) {
+        r_base_e = base.value().header.approx_r_e;
+        if (r_base_e.norm() < 6.0e6 || r_base_e.norm() > 6.5e6)
+          throw DataError(Error{ic.base_file, 0, "APPROX POSITION XYZ",
+                                "no usable base position in the header: give --base-xyz X,Y,Z"});
+        spdlog::info("base position from {} APPROX POSITION XYZ: {:.3f} {:.3f} {:.3f}", ic.base_file, r_base_e.x(),
+                     r_base_e.y(), r_base_e.z());
+      }
+      spdlog::info("IMU {}: {} samples at {:.1f} Hz; rover {}: {} epochs; base {}: {} epochs", ic.imu_file,
+                   imu.value().size(), imu.value().nominal_rate_hz, ic.rover_file, rover.value().epochs.size(),
+                   ic.base_file, base.value().epochs.size());
+      res = fusion::IntegrateTightlyCoupled(imu.value(), rover.value(), base.value(), nav, r_base_e, ic.options,
+                                            ic.tight, bar.fn());
+      gnss_name = ic.rover_file;
+    } else {
+      auto gnss = io::ReadGnssSolution(ic.gnss_file, ic.gnss_format, ic.gps_week);
+      if (!gnss) throw DataError(gnss.error());
+      spdlog::info("IMU {}: {} samples at {:.1f} Hz; GNSS {}: {} epochs", ic.imu_file, imu.value().size(),
+                   imu.value().nominal_rate_hz, ic.gnss_file, gnss.value().fixes.size());
+      res = fusion::IntegrateLooselyCoupled(imu.value(), gnss.value(), ic.options, bar.fn());
+      gnss_name = ic.gnss_file;
+    }
     bar.Finish();
     if (!res) {
       Error e = res.error();
-      e.file = ic.gnss_file;
+      e.file = gnss_name;
       throw DataError(e);
     }
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -104,6 +165,18 @@ DGPOS_COMMAND("integrate", "INS/GNSS Kalman filter (loosely coupled) with RTS sm
                    SecondsBetween(g.to, g.from));
     spdlog::info("filter: {} GNSS updates used, {} rejected by the gate; {} smoother nodes ({:.1f} MB); {:.3f} s",
                  r.gnss_used, r.gnss_rejected, r.smoother_nodes, r.smoother_bytes / 1e6, secs);
+    if (tc) {
+      size_t fixed = 0, ins_slips = 0, rcv_slips = 0;
+      for (const fusion::TcEpochInfo& e : r.tc_epochs) {
+        fixed += e.fixed ? 1 : 0;
+        ins_slips += static_cast<size_t>(e.ins_slips);
+        rcv_slips += static_cast<size_t>(e.receiver_slips);
+      }
+      spdlog::info("tight coupling: {} GNSS epochs, {} fixed ({:.1f} %); slips: {} by the INS prediction, {} by the "
+                   "receiver tests",
+                   r.tc_epochs.size(), fixed, r.tc_epochs.empty() ? 0.0 : 100.0 * fixed / r.tc_epochs.size(), ins_slips,
+                   rcv_slips);
+    }
     const Eigen::Vector3d bg = r.final_state.b_g / kDegPerHour, ba = r.final_state.b_a / kMicroG;
     spdlog::info("final gyro bias [deg/h] {:.1f} {:.1f} {:.1f}; accel bias [ug] {:.0f} {:.0f} {:.0f} (b = RFU); "
                  "GNSS-IMU time offset {:.4f} s",

@@ -104,8 +104,40 @@ IntegrateConfig ReadIntegrateConfig(const Config& c) {
   o.smooth = c.GetBool("smoother.enabled", o.smooth);
   o.smoother_node_interval_s = c.GetDouble("smoother.node_interval_s", o.smoother_node_interval_s);
 
+  // Tight coupling: DD model, ambiguity resolution and slip tests (user units: deg, m, cycles).
+  r.rover_file = c.GetPath("tc.rover_file");
+  r.base_file = c.GetPath("tc.base_file");
+  if (c.Has("tc.nav_file")) r.nav_files.push_back(c.GetPath("tc.nav_file"));
+  if (c.Has("tc.base_xyz_m")) {
+    r.base_xyz_m = Vec3(c, "tc.base_xyz_m", Eigen::Vector3d::Zero());
+    if (r.base_xyz_m.norm() < 6.0e6 || r.base_xyz_m.norm() > 6.5e6) c.Fail("tc.base_xyz_m", "expected ECEF X, Y, Z [m] near the Earth's surface");
+    r.has_base_xyz = true;
+  }
+  fusion::TightOptions& t = r.tight;
+  gnss::RtkOptions& k = t.rtk;
+  k.dd.elevation_mask_rad = c.GetDouble("tc.elevation_mask_deg", k.dd.elevation_mask_rad / kDeg) * kDeg;
+  k.spp.elevation_mask_rad = k.dd.elevation_mask_rad;
+  k.dd.code_sigma_m = c.GetDouble("tc.code_sigma_m", k.dd.code_sigma_m);
+  k.dd.phase_sigma_m = c.GetDouble("tc.phase_sigma_m", k.dd.phase_sigma_m);
+  k.dd.use_l2 = c.GetBool("tc.use_l2", k.dd.use_l2);
+  k.ratio_threshold = c.GetDouble("tc.ratio_threshold", k.ratio_threshold);
+  k.min_fix_dd = c.GetInt("tc.min_fix_dd", k.min_fix_dd);
+  k.fix_and_hold = c.GetBool("tc.fix_and_hold", k.fix_and_hold);
+  k.hold_after_epochs = c.GetInt("tc.hold_after_epochs", k.hold_after_epochs);
+  k.hold_sigma_cyc = c.GetDouble("tc.hold_sigma_cyc", k.hold_sigma_cyc);
+  k.amb_init_sigma_cyc = c.GetDouble("tc.amb_init_sigma_cyc", k.amb_init_sigma_cyc);
+  k.max_age_s = c.GetDouble("tc.max_age_s", k.max_age_s);
+  k.innovation_gate_m = c.GetDouble("tc.innovation_gate_m", k.innovation_gate_m);
+  t.slip_threshold_m = c.GetDouble("tc.slip_threshold_m", t.slip_threshold_m);
+  k.slip.gf_threshold_m = c.GetDouble("tc.receiver_slip.gf_threshold_m", k.slip.gf_threshold_m);
+  k.slip.mw_threshold_cyc = c.GetDouble("tc.receiver_slip.mw_threshold_cyc", k.slip.mw_threshold_cyc);
+  k.slip.doppler_threshold_cyc = c.GetDouble("tc.receiver_slip.doppler_threshold_cyc", k.slip.doppler_threshold_cyc);
+  k.slip.max_gap_s = c.GetDouble("tc.receiver_slip.max_gap_s", k.slip.max_gap_s);
+  t.slip_max_interval_s = c.GetDouble("tc.slip_max_interval_s", t.slip_max_interval_s);
+
   std::string why;
   if (!o.Validate(&why)) c.Fail("", why);
+  if (!t.Validate(&why)) c.Fail("tc", why);
   return r;
 }
 

@@ -8,6 +8,7 @@
 #include "dgpos/core/error.hpp"
 #include "dgpos/fusion/integrate.hpp"
 #include "dgpos/fusion/options.hpp"
+#include "dgpos/fusion/tight_coupling.hpp"
 #include "dgpos/io/config.hpp"
 
 namespace dgpos::io {
@@ -20,6 +21,12 @@ struct IntegrateConfig {
   std::string imu_file, imu_format = "kfgins";
   std::string gnss_file, gnss_format = "kfgins";
   std::string out_file, log_file;
+  // Tight coupling (mode tc): RINEX files, base position, GNSS model (docs/formats.md).
+  fusion::TightOptions tight;
+  std::string rover_file, base_file;
+  std::vector<std::string> nav_files;
+  bool has_base_xyz = false;
+  Eigen::Vector3d base_xyz_m = Eigen::Vector3d::Zero();
 };
 
 /// Read the `dgpos integrate` keys (every key optional, defaults as in fusion::Options).
