@@ -1,6 +1,7 @@
 #!/bin/bash
 # dgpos integrate at the CLI: bad input gives exit 2 with FILE:LINE and no output under the
-# final name; tight coupling is refused; on drive-0708 (when ../shared is there) a 15-s outage
+# final name; tight coupling without RINEX input is refused; tight coupling on a short
+# simulated mission (and on a corrupted rover file); on drive-0708 (when ../shared is there) a 15-s outage
 # run writes a complete trajectory in GPS time and a filter log.
 set -u
 DGPOS=${DGPOS:-build/bin/dgpos}
@@ -27,7 +28,7 @@ printf 'imu_errors:\n  gyro_arw_deg_sqrt_h: lots\n' > "$T/bad.yaml"
 grep -q "bad.yaml:2" "$T/err" || fail "bad config: no FILE:LINE: $(cat "$T/err")"
 grep -q "gyro_arw_deg_sqrt_h" "$T/err" || fail "bad config: key not named"
 
-# 3. tight coupling refused with a usage error
+# 3. tight coupling without --rover/--base/--nav: usage error
 "$DGPOS" integrate --mode tc --imu "$T/imu.txt" --gnss "$T/gnss.txt" --out "$T/o.csv" -q $NOISE 2> "$T/err"; rc=$?
 [ $rc -eq 2 ] || fail "--mode tc: exit $rc"
 
@@ -52,4 +53,38 @@ if [ -f "$G" ]; then
 else
   echo "SKIP drive-0708 part: $G absent"
 fi
+# 6. tight coupling on a simulated mission (5-min static, take-off, two strips; ~30 s)
+"$DGPOS" simulate -q --grade navigation --set static.duration_s=300 --set 'strips.order=[0]' \
+  --set gnss.base.lat_deg=50.85283 --set gnss.base.lon_deg=6.41733 --set gnss.base.h_m=152 --out "$T/sim" \
+  || fail "simulate failed"
+cat > "$T/tc.yaml" <<'YAML'
+gps_week: 1590
+imu: {file: imu.txt, format: kfgins}
+gnss: {lever_arm_frd_m: [0.5, 0.0, -1.6]}
+imu_errors: {gyro_arw_deg_sqrt_h: 0.01, accel_vrw_mps_sqrt_h: 0.05, gyro_bias_sd_deg_h: 0.01, accel_bias_sd_ug: 50}
+states: {time_offset: true}
+initial_sd: {time_offset_s: 0.1}
+alignment: {static_sow: [381600, 381900]}
+tc: {code_sigma_m: 0.6}
+YAML
+cp "$T/tc.yaml" "$T/sim/tc.yaml"
+"$DGPOS" integrate --config "$T/sim/tc.yaml" --mode tc --rover "$T/sim/rover.obs" --base "$T/sim/base.obs" \
+  --nav "$T/sim/brdc1820.10n" --out "$T/tc.csv" --log "$T/tclog.csv" 2> "$T/err" || fail "tc run failed: $(tail -3 "$T/err")"
+grep -q "APPROX POSITION" "$T/err" || fail "tc: base position source not reported"
+grep -q "tight coupling: .* fixed" "$T/err" || fail "tc: no fix summary"
+n=$(grep -vc '^#' "$T/tc.csv")
+[ "$n" -gt 60000 ] || fail "tc: only $n lines"
+grep -q ",gnss_dd," "$T/tclog.csv" || fail "tc: log lacks DD updates"
+grep -q ",amb_hold," "$T/tclog.csv" || fail "tc: log lacks ambiguity holds"
+# corrupted rover observation line -> exit 2 naming the file, no output
+awk 'NR == 400 { $0 = substr($0, 1, 5) "x!x" substr($0, 9) } { print }' "$T/sim/rover.obs" > "$T/bad.obs"
+"$DGPOS" integrate --config "$T/sim/tc.yaml" --mode tc --rover "$T/bad.obs" --base "$T/sim/base.obs" \
+  --nav "$T/sim/brdc1820.10n" --out "$T/tc2.csv" -q 2> "$T/err"; rc=$?
+[ $rc -eq 2 ] || fail "tc bad rover: exit $rc"
+grep -q "bad.obs" "$T/err" || fail "tc bad rover: file not named: $(cat "$T/err")"
+[ ! -e "$T/tc2.csv" ] || fail "tc bad rover: output written"
+# --rover without --mode tc is a usage error
+"$DGPOS" integrate --imu "$T/imu.txt" --gnss "$T/gnss.txt" --rover "$T/sim/rover.obs" --out "$T/o.csv" -q $NOISE 2> "$T/err"; rc=$?
+[ $rc -eq 2 ] || fail "--rover with lc: exit $rc"
+
 echo PASS
