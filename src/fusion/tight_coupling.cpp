@@ -107,24 +107,24 @@ std::set<gnss::AmbKey> InsSlips(const DdPhaseSnapshot& prev, const DdPhaseSnapsh
   return out;
 }
 
-/// RTK pass over the first minutes of the data (doubling until the track has speed), for
-/// the alignment (initial position, heading).
+/// Forward RTK (gnss::RtkFilter) over the data until the track has speed (and two epochs
+/// more), for the alignment (initial position, heading).
 GnssSolution AlignmentSolution(const gnss::ObsData& rover, const gnss::ObsData& base, const gnss::NavData& nav,
-                               const Vector3d& r_base_e, const Options& opt, const TightOptions& tc) {
-  gnss::RtkOptions ro = tc.rtk;
-  ro.direction = gnss::RtkDirection::kForward;
-  size_t k = std::min<size_t>(rover.epochs.size(), 300);
-  for (;;) {
-    gnss::ObsData head;
-    head.header = rover.header;
-    head.epochs.assign(rover.epochs.begin(), rover.epochs.begin() + static_cast<long>(k));
-    GnssSolution s = gnss::ToGnssSolution(gnss::ProcessRtk(head, base, nav, r_base_e, ro));
-    bool moving = false;
-    for (size_t i = 0; i + 1 < s.fixes.size() && !moving; ++i)
-      moving = s.fixes[i].v_enu_mps && s.fixes[i].v_enu_mps->head<2>().norm() >= opt.alignment.course_min_speed_mps;
-    if (moving || k == rover.epochs.size()) return s;
-    k = std::min(rover.epochs.size(), 2 * k);
+                               const Vector3d& r_base_e, const std::vector<std::pair<size_t, size_t>>& pairs,
+                               const Options& opt, const TightOptions& tc) {
+  gnss::RtkFilter f(tc.rtk);
+  std::vector<gnss::RtkEpochResult> res;
+  int after = -1;
+  for (const auto& [ri, bi] : pairs) {
+    res.push_back(f.Update(rover.epochs[ri], base.epochs[bi], nav, r_base_e));
+    const gnss::RtkEpochResult& e = res.back();
+    if (after < 0 && e.quality != 0) {
+      const Eigen::Matrix3d C = geodesy::C_e_l(geodesy::GeodeticFromEcef(e.r_e).lat, geodesy::GeodeticFromEcef(e.r_e).lon);
+      if ((C.transpose() * e.v_e).head<2>().norm() >= opt.alignment.course_min_speed_mps) after = 0;
+    }
+    if (after >= 0 && ++after > 2) break;
   }
+  return gnss::ToGnssSolution(res);
 }
 
 }  // namespace
@@ -145,7 +145,7 @@ Result<IntegrationResult> IntegrateTightlyCoupled(const ImuSeries& imu, const gn
     return Error{"", 0, "gnss", "the GNSS observations do not overlap the IMU record in time"};
 
   // Alignment from an RTK solution; the initial position sd is that fix's.
-  const GnssSolution sol = AlignmentSolution(rover, base, nav, r_base_e, opt_in, tc);
+  const GnssSolution sol = AlignmentSolution(rover, base, nav, r_base_e, pairs, opt_in, tc);
   if (sol.fixes.size() < 3) return Error{"", 0, "gnss", "the RTK pass for the alignment gives fewer than 3 epochs"};
   auto al = detail::Align(imu, sol, opt_in);
   if (!al) return al.error();

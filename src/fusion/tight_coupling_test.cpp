@@ -370,7 +370,9 @@ TEST(TightCoupling, RefixesInFewerEpochsThanGpsOnlyRtk) {
   for (size_t j = 0; j < losses.size(); ++j) {
     const GpsTime until = losses[j] + SecondsToNs(59.0);
     for (const auto& e : tc.value().tc_epochs) {
-      if (e.t == losses[j]) EXPECT_GE(e.receiver_slips, 4);
+      if (e.t == losses[j]) {
+        EXPECT_GE(e.receiver_slips, 4);
+      }
     }
     int a = EpochsToFix(tc.value().tc_epochs, losses[j], until, [](const TcEpochInfo& e) { return e.fixed; });
     int b = EpochsToFix(rtk, losses[j], until, [](const gnss::RtkEpochResult& e) { return e.quality == 1; });

@@ -53,7 +53,7 @@ TcLinearization LinearizeDd(const StateLayout& L, const FilterState& x, const gn
 
 /// Run the tightly coupled filter. `r_base_e` base antenna ECEF [m]. The initial position and
 /// heading (alignment, as in the loosely coupled filter) come from a forward RTK pass
-/// (gnss::ProcessRtk) over the first minutes of the data. Errors: no overlap, no usable
+/// (gnss::RtkFilter) over the data up to the first epochs at speed. Errors: no overlap, no usable
 /// GNSS epochs, alignment impossible. IntegrationResult::tc_epochs has one line per GNSS epoch.
 Result<IntegrationResult> IntegrateTightlyCoupled(const ImuSeries& imu, const gnss::ObsData& rover,
                                                   const gnss::ObsData& base, const gnss::NavData& nav,
