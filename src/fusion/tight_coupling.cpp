@@ -9,8 +9,6 @@
 #include <map>
 #include <set>
 
-#include <Eigen/Dense>
-
 #include "dgpos/geodesy/wgs84.hpp"
 #include "dgpos/gnss/ambiguity_states.hpp"
 #include "dgpos/fusion/measurements.hpp"
@@ -268,11 +266,13 @@ Result<IntegrationResult> IntegrateTightlyCoupled(const ImuSeries& imu, const gn
       info.fixed = fix.fixed;
       consecutive_fixes = fix.fixed ? consecutive_fixes + 1 : 0;
       if (fix.fixed && ro.fix_and_hold && consecutive_fixes >= ro.hold_after_epochs) {
+        // Log line: innovation = fixed minus float DDs [cycles], S = their covariance, the
+        // ratio in the NIS column against its threshold.
         UpdateResult u;
         u.innovation = fix.z - fix.T * xv;
         u.S = fix.T * P * fix.T.transpose();
-        u.nis = u.innovation.dot(u.S.ldlt().solve(u.innovation));
-        u.threshold = fix.ratio;
+        u.nis = fix.ratio;
+        u.threshold = ro.ratio_threshold;
         u.accepted = true;
         gnss::HoldDdAmbiguities(fix, ro.hold_sigma_cyc, &xv, &P);
         // xv's INS part is now the estimate of (truth - nominal): feed it back.

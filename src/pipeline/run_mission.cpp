@@ -12,6 +12,7 @@
 #include "dgpos/core/rotation.hpp"
 #include "dgpos/core/units.hpp"
 #include "dgpos/fusion/integrate.hpp"
+#include "dgpos/fusion/tight_coupling.hpp"
 #include "dgpos/geodesy/wgs84.hpp"
 #include "dgpos/gnss/rtk.hpp"
 #include "dgpos/io/atomic_file.hpp"
@@ -136,14 +137,16 @@ Result<MissionResult> RunMission(const MissionConfig& m, const std::string& out_
 
     // 3. GNSS: a given solution, or DGPS from the RINEX files.
     GnssSolution gnss;
+    gnss::ObsData rover, base;  // kept for tight coupling
+    gnss::NavData nav;
     stage("gnss", [&](StageRecord& r, const ProgressFn& p) {
       if (!m.gnss_solution_file.empty()) {
         gnss = Take(io::ReadGnssSolution(m.gnss_solution_file, m.gnss_solution_format, m.gps_week));
         r.figures["source"] = m.gnss_solution_file;
       } else {
-        const gnss::ObsData rover = Take(io::ReadRinexObs(m.rover_obs));
-        const gnss::ObsData base = Take(io::ReadRinexObs(m.base_obs));
-        gnss::NavData nav = Take(io::ReadRinexNav(m.nav_files.front()));
+        rover = Take(io::ReadRinexObs(m.rover_obs));
+        base = Take(io::ReadRinexObs(m.base_obs));
+        nav = Take(io::ReadRinexNav(m.nav_files.front()));
         for (size_t i = 1; i < m.nav_files.size(); ++i) io::MergeNav(Take(io::ReadRinexNav(m.nav_files[i])), &nav);
         if (!m.base_xyz_m) throw DataError(m.path, 0, "gnss.base_xyz_m", "the base position is required for DGPS");
         gnss::RtkOptions ro;
@@ -165,10 +168,20 @@ Result<MissionResult> RunMission(const MissionConfig& m, const std::string& out_
     // 4. INS/GNSS Kalman filter and RTS smoother.
     fusion::IntegrationResult integ;
     stage("integrate", [&](StageRecord& r, const ProgressFn& p) {
-      if (m.integration == "tc")
-        throw DataError(m.path, 0, "processing.integration",
-                        "tight coupling is not available in this build of the pipeline; use lc");
-      integ = Take(fusion::IntegrateLooselyCoupled(*imu_used, gnss, m.fusion, p));
+      if (m.integration == "tc") {
+        // Tight coupling (docs/fusion.md §10): DD code/phase of the same RINEX files; the RTK
+        // solution above stays the GNSS reference of the report.
+        if (!m.HasRinex())
+          throw DataError(m.path, 0, "processing.integration", "tc needs gnss.rover, gnss.base and gnss.nav");
+        integ = Take(fusion::IntegrateTightlyCoupled(*imu_used, rover, base, nav, *m.base_xyz_m, m.fusion,
+                                                     fusion::TightOptions{}, p));
+        size_t fixed = 0;
+        for (const fusion::TcEpochInfo& e : integ.tc_epochs) fixed += e.fixed ? 1 : 0;
+        r.figures["tc_fixed_percent"] =
+            integ.tc_epochs.empty() ? 0.0 : 100.0 * static_cast<double>(fixed) / static_cast<double>(integ.tc_epochs.size());
+      } else {
+        integ = Take(fusion::IntegrateLooselyCoupled(*imu_used, gnss, m.fusion, p));
+      }
       r.figures["gnss_used"] = integ.gnss_used;
       r.figures["gnss_rejected"] = integ.gnss_rejected;
       r.figures["alignment"] = integ.alignment.method;
