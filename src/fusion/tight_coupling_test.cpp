@@ -33,6 +33,7 @@ struct Mission {
   std::string why;
   Trajectory truth;  // IMU centre
   ImuSeries imu;     // navigation-grade errors the filter models
+  ImuSeries imu_ideal;
   gnss::NavData nav;
   gnss::ObsData rover, base;
   Vector3d r_base_e = Vector3d::Zero();
@@ -78,6 +79,9 @@ const Mission& Sim() {
     auto rv = [&] { return Vector3d(n01(rng), n01(rng), n01(rng)); };
     const Vector3d bg = rv() * o.imu.gyro_bias_sd, ba = rv() * o.imu.accel_bias_sd;
     m.imu.nominal_rate_hz = f.imu_ideal.nominal_rate_hz;
+    m.imu_ideal.nominal_rate_hz = f.imu_ideal.nominal_rate_hz;
+    for (const ImuSample& x : f.imu_ideal.samples)
+      if (x.t <= end) m.imu_ideal.samples.push_back(x);
     for (size_t k = 1; k < f.imu_ideal.samples.size() && f.imu_ideal.samples[k].t <= end; ++k) {
       ImuSample x = f.imu_ideal.samples[k];
       const double dt = SecondsBetween(x.t, f.imu_ideal.samples[k - 1].t);
@@ -423,6 +427,68 @@ TEST(TightCoupling, InsPredictionDetectsSlipReceiverTestsMiss) {
   EXPECT_EQ(rcv, 0);
   EXPECT_GE(ins, 1);
   EXPECT_LT(st.max_3d, 0.05);
+}
+
+// NEES over a Monte Carlo of seeds (IMU biases and noise, GNSS noise): static start and the
+// first minute of flight with the base 300 m from the parking position (baselines < 3 km, where
+// the differential Klobuchar delay the DD model leaves out is < 1 mm), white GNSS noise.
+// 8 seeds x 5 epochs 20-40 s apart = 40 draws per component: 99 % bounds of chi2(40)/40 are
+// [0.55, 1.59], widened to [0.4, 2.0] for the correlation between a run's epochs.
+TEST(TightCoupling, MonteCarloNeesWithinChiSquareBounds) {
+  REQUIRE_SIM();
+  const GpsTime end = M.takeoff + SecondsToNs(70.0);
+  Trajectory truth;
+  for (const TrajectoryRecord& r : M.truth.records)
+    if (r.t <= end) truth.records.push_back(r);
+  const TrajectoryRecord& p = truth.records.front();
+  const geodesy::Geodetic base = geodesy::FromEnuOffset({p.lat_rad, p.lon_rad, p.h_m}, Vector3d(300.0, 0.0, 2.0));
+  const Options o = NavOptions(M);
+  const GpsTime t0 = truth.records.front().t;
+  const std::vector<GpsTime> at = {t0 + SecondsToNs(40.0), t0 + SecondsToNs(70.0), t0 + SecondsToNs(100.0),
+                                   M.takeoff + SecondsToNs(30.0), M.takeoff + SecondsToNs(60.0)};
+  double nees[3] = {0, 0, 0};
+  int n = 0;
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    std::mt19937_64 rng(100 + seed);
+    std::normal_distribution<double> n01(0.0, 1.0);
+    auto rv = [&] { return Vector3d(n01(rng), n01(rng), n01(rng)); };
+    const Vector3d bg = rv() * o.imu.gyro_bias_sd, ba = rv() * o.imu.accel_bias_sd;
+    ImuSeries imu;
+    imu.nominal_rate_hz = M.imu_ideal.nominal_rate_hz;
+    for (size_t k = 1; k < M.imu_ideal.samples.size() && M.imu_ideal.samples[k].t <= end; ++k) {
+      ImuSample x = M.imu_ideal.samples[k];
+      const double dt = SecondsBetween(x.t, M.imu_ideal.samples[k - 1].t);
+      x.dtheta_b += bg * dt + rv() * (o.imu.gyro_arw * std::sqrt(dt));
+      x.dv_b += ba * dt + rv() * (o.imu.accel_vrw * std::sqrt(dt));
+      imu.samples.push_back(x);
+    }
+    sim::GnssSimOptions g;
+    g.l_ba_b_frd = C_rfu_frd().transpose() * M.l_ba_b;
+    g.iono_ppm = g.tropo_ppm = g.multipath_code_m = g.multipath_phase_m = 0.0;
+    auto obs = sim::SimulateGnssObservations(truth, M.nav, base, g, 5000 + seed);
+    ASSERT_TRUE(obs.ok()) << obs.error().Message();
+    auto res = IntegrateTightlyCoupled(imu, obs.value().rover, obs.value().base, M.nav, obs.value().r_base_e, o,
+                                       TcOptions());
+    ASSERT_TRUE(res.ok()) << res.error().Message();
+    const auto& fw = res.value().forward.records;
+    for (const GpsTime t : at) {
+      size_t i = 0;
+      while (i + 1 < fw.size() && fw[i].t < t) ++i;
+      const Vector3d e = PosError(M, fw[i]);
+      for (int k = 0; k < 3; ++k) nees[k] += e(k) * e(k) / ((*fw[i].sd)(k) * (*fw[i].sd)(k));
+      ++n;
+    }
+  }
+  const char* names[3] = {"E", "N", "U"};
+  std::printf("TC Monte Carlo NEES (8 seeds x 5 epochs):");
+  for (int k = 0; k < 3; ++k) {
+    nees[k] /= n;
+    std::printf(" %s %.2f", names[k], nees[k]);
+    RecordProperty(std::string("nees_") + names[k], std::to_string(nees[k]));
+    EXPECT_GT(nees[k], 0.4) << names[k];
+    EXPECT_LT(nees[k], 2.0) << names[k];
+  }
+  std::printf("\n");
 }
 
 }  // namespace
