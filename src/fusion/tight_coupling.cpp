@@ -145,9 +145,23 @@ Result<IntegrationResult> IntegrateTightlyCoupled(const ImuSeries& imu, const gn
   // Alignment from an RTK solution; the initial position sd is that fix's.
   const GnssSolution sol = AlignmentSolution(rover, base, nav, r_base_e, pairs, opt_in, tc);
   if (sol.fixes.size() < 3) return Error{"", 0, "gnss", "the RTK pass for the alignment gives fewer than 3 epochs"};
-  auto al = detail::Align(imu, sol, opt_in);
+  // Automatic static start from the RTK velocities (Doppler): the position-based detection
+  // of the loose coupling breaks at the float -> fixed jumps of an early RTK solution.
+  Options opt_al = opt_in;
+  if (!opt_al.alignment.HasStaticWindow() && opt_al.alignment.auto_static) {
+    size_t i = 0;
+    while (i < sol.fixes.size() && sol.fixes[i].v_enu_mps &&
+           sol.fixes[i].v_enu_mps->head<2>().norm() < opt_al.alignment.static_speed_mps)
+      ++i;
+    if (i >= 2 && SecondsBetween(sol.fixes[i - 1].t, sol.fixes.front().t) >= opt_al.alignment.min_static_s) {
+      opt_al.alignment.static_from = sol.fixes.front().t;
+      opt_al.alignment.static_to = sol.fixes[i - 1].t;
+    }
+    opt_al.alignment.auto_static = false;
+  }
+  auto al = detail::Align(imu, sol, opt_al);
   if (!al) return al.error();
-  Options opt = opt_in;
+  Options opt = opt_al;
   {
     size_t best = 0;
     for (size_t i = 0; i < sol.fixes.size(); ++i)

@@ -227,6 +227,9 @@ TEST(TightCoupling, SimulatedFlightFixedCentimetreAndConsistent) {
   ASSERT_TRUE(res.ok()) << res.error().Message();
   const auto& r = res.value();
   ASSERT_FALSE(r.tc_epochs.empty());
+  // The static start found from the RTK velocities, no window given.
+  EXPECT_EQ(r.alignment.method, "static levelling + gyrocompassing");
+  EXPECT_GT(SecondsBetween(r.alignment.static_to, r.alignment.static_from), 100.0);
   int fixed = 0, in_flight = 0;
   for (const auto& e : r.tc_epochs)
     if (e.t > M.takeoff) {
