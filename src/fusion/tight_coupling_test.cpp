@@ -333,6 +333,32 @@ TEST(TightCoupling, ThreeSatellitesFor60sTcHoldsLcDrifts) {
   EXPECT_GT(sl.max_3d, 2.0 * st.max_3d);
 }
 
+// Two satellites (one DD per frequency) for 30 s: still updated every epoch, position held
+// at the cm-dm level (with the fixed ambiguities carried over, the DD phase is a range
+// difference known to mm).
+TEST(TightCoupling, TwoSatellitesStillUpdate) {
+  REQUIRE_SIM();
+  const GpsTime from = WholeSecond(M.takeoff + SecondsToNs(240.0)), to = from + SecondsToNs(30.0);
+  std::vector<gnss::SatId> keep = HighestThree(M, from);
+  ASSERT_EQ(keep.size(), 3u);
+  keep.pop_back();
+  const gnss::ObsData rover2 = KeepOnly(M.rover, keep, from, to);
+  auto tc = IntegrateTightlyCoupled(M.imu, rover2, M.base, M.nav, M.r_base_e, NavOptions(M), TcOptions());
+  ASSERT_TRUE(tc.ok()) << tc.error().Message();
+  int updates = 0;
+  for (const auto& e : tc.value().tc_epochs)
+    if (e.t >= from && e.t <= to) {
+      EXPECT_EQ(e.num_sats, 2);
+      EXPECT_EQ(e.num_phase_dd, 2);
+      updates += e.accepted ? 1 : 0;
+    }
+  const Stats st = ErrorsBetween(M, tc.value().forward, from, to);
+  std::printf("2 sats 30 s: %d DD updates, max 3D %.3f m\n", updates, st.max_3d);
+  RecordProperty("max_3d_error_m", std::to_string(st.max_3d));
+  EXPECT_GE(updates, 28);
+  EXPECT_LT(st.max_3d, 0.1);
+}
+
 /// Loss of lock of every satellite at the rover at each of `ts` (LLI bit 0 on both frequencies).
 gnss::ObsData LossOfLockAll(const gnss::ObsData& in, const std::vector<GpsTime>& ts) {
   gnss::ObsData out = in;
