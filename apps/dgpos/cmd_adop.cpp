@@ -12,8 +12,9 @@ namespace {
 
 struct Opts {
   std::string imu = "navigation", geometry = "good", out, plot, ins_position = "absolute";
+  std::string accumulation = "repeated", weighting = "thesis";
   int sats = 5, epochs = 30;
-  double accel = 0.1;
+  double accel = 0.1, dt = 1.0;
 };
 
 // SVG of Figs 5.2/5.3/B.1/B.2 (ADOP, log scale) and Fig. 5.4 (volume ratio) for the chosen
@@ -82,7 +83,12 @@ DGPOS_COMMAND("adop", "Ambiguity dilution of precision without and with INS (the
   sub.add_option("--geometry", o->geometry, "good|poor (extremes of eq. 5.18)");
   sub.add_option("--accel", o->accel, "Vehicle acceleration A [m/s^2]");
   sub.add_option("--epochs", o->epochs, "Number of 1-s epochs K");
+  sub.add_option("--dt", o->dt, "Epoch interval [s] (thesis: 1 s)");
   sub.add_option("--ins-position", o->ins_position, "absolute (Table 5.1 initial position sigma) | difference");
+  sub.add_option("--ins-accumulation", o->accumulation,
+                 "repeated (thesis: every epoch an INS coordinate of the variance at t_K) | sum (each epoch its own, "
+                 "independent) | once (one INS coordinate at t_K)");
+  sub.add_option("--weighting", o->weighting, "thesis (eq. 5.12 scalar-weighted baseline) | lsq (least squares)");
   sub.add_option("--plot", o->plot, "Also write an SVG plot (Figs 5.2-5.4, B.1, B.2 layout)");
   sub.add_option("--out", o->out, "Output CSV: epoch,t_s,adop,...")->required();
   return dgpos::cli::Runner([o]() {
@@ -95,6 +101,13 @@ DGPOS_COMMAND("adop", "Ambiguity dilution of precision without and with INS (the
     if (o->geometry != "good" && o->geometry != "poor") return cli::UsageError("adop", "--geometry must be good or poor");
     if (o->ins_position != "absolute" && o->ins_position != "difference")
       return cli::UsageError("adop", "--ins-position must be absolute or difference");
+    if (o->accumulation == "repeated") a.ins_accumulation = gnss::InsAccumulation::kRepeated;
+    else if (o->accumulation == "sum") a.ins_accumulation = gnss::InsAccumulation::kSum;
+    else if (o->accumulation == "once") a.ins_accumulation = gnss::InsAccumulation::kOnce;
+    else return cli::UsageError("adop", "--ins-accumulation must be repeated, sum or once");
+    if (o->weighting != "thesis" && o->weighting != "lsq") return cli::UsageError("adop", "--weighting must be thesis or lsq");
+    a.thesis_weighting = o->weighting == "thesis";
+    a.dt_s = o->dt;
     a.good_geometry = o->geometry == "good";
     a.num_sats = o->sats;
     a.accel_mps2 = o->accel;

@@ -127,6 +127,7 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
 
   DdEpoch dd = DdEpoch::Build(rover, base, nav, r_base_e, opt_.dd);
   res.num_sats = static_cast<int>(dd.sats().size());
+  for (const auto& s : dd.sats()) res.sat_geometry.push_back({s.sat, s.azimuth_rad, s.elevation_rad});
   // Slip flags per SD ambiguity (either receiver).
   std::set<AmbKey> slipped;
   auto mark = [&](const ObsEpoch& e, const std::vector<std::array<bool, 2>>& s) {

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "dgpos/core/rotation.hpp"
 #include "dgpos/core/units.hpp"
 #include "dgpos/geodesy/projection.hpp"
 #include "dgpos/geodesy/wgs84.hpp"
 #include "dgpos/gnss/adop.hpp"
+#include "dgpos/pipeline/gnss_geometry.hpp"
 #include "dgpos/report/html_report.hpp"
 
 namespace dgpos::pipeline {
@@ -22,6 +24,91 @@ std::string F(double v, int d = 3) {
 
 std::vector<std::string> StatsRow(const std::string& name, const ComponentStats& s, double scale, int d) {
   return {name, std::to_string(s.n), F(s.mean * scale, d), F(s.std * scale, d), F(s.rms * scale, d), F(s.max_dev * scale, d)};
+}
+
+// Without the DD geometry (a GNSS solution file was given): ADOP (thesis ch. 5) of the
+// synthetic good geometry at the mission's median satellite count, GPS only and INS-aided
+// with navigation- and tactical-grade Table 5.1 parameters.
+void AddSyntheticAdopChart(report::HtmlReport& r, const std::vector<GnssFix>& G) {
+  std::vector<int> counts;
+  for (const auto& f : G) counts.push_back(f.num_sats);
+  std::nth_element(counts.begin(), counts.begin() + counts.size() / 2, counts.end());
+  const int nsat = std::clamp(counts[counts.size() / 2], 4, 12);
+  gnss::AdopOptions ao;
+  ao.num_sats = nsat;
+  ao.epochs = 30;
+  ao.imu = gnss::ImuGrade::kNavigation;
+  const auto nav = gnss::ComputeAdop(ao);
+  ao.imu = gnss::ImuGrade::kTactical;
+  const auto tac = gnss::ComputeAdop(ao);
+  std::vector<double> te, a_gps, a_nav, a_tac;
+  for (size_t i = 0; i < nav.size() && i < tac.size(); ++i) {
+    te.push_back(nav[i].t_s);
+    a_gps.push_back(nav[i].adop_gps);
+    a_nav.push_back(nav[i].adop);
+    a_tac.push_back(tac[i].adop);
+  }
+  if (!te.empty())
+    r.AddChart("ADOP with " + std::to_string(nsat) + " satellites (the mission's median; thesis Figs 5.2-5.3)", "t [s]",
+               "ADOP [cycles]", te, {"GPS only", "navigation-grade INS", "tactical-grade INS"}, {a_gps, a_nav, a_tac}, true);
+}
+
+bool AnyFinite(const std::vector<double>& v) {
+  return std::any_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+
+// DOP with satellites and fix status per epoch, and ADOP of the mission's own satellite
+// geometry (docs/adop.md §7). False when the RTK epochs carry no geometry.
+bool AddMissionGeometryCharts(report::HtmlReport& r, const std::vector<gnss::RtkEpochResult>& rtk) {
+  const bool has = std::any_of(rtk.begin(), rtk.end(), [](const auto& e) { return !e.sat_geometry.empty(); });
+  if (!has) return false;
+  GnssGeometryOptions o;
+  o.imus = {gnss::ImuGrade::kNavigation, gnss::ImuGrade::kTactical};
+  const GnssGeometrySeries g = ComputeGnssGeometry(rtk, o);
+  if (g.t_s.empty() || !AnyFinite(g.pdop)) return false;
+  const size_t step = std::max<size_t>(1, g.t_s.size() / 4000);
+  std::vector<double> t, ns, q, gd, pd, hd, vd;
+  for (size_t i = 0; i < g.t_s.size(); i += step) {
+    t.push_back(g.t_s[i]);
+    const double nan = std::numeric_limits<double>::quiet_NaN();  // log axis: no zeros
+    ns.push_back(g.num_sats[i] > 0 ? g.num_sats[i] : nan);
+    q.push_back(g.quality[i] > 0 ? g.quality[i] : nan);
+    gd.push_back(g.gdop[i]);
+    pd.push_back(g.pdop[i]);
+    hd.push_back(g.hdop[i]);
+    vd.push_back(g.vdop[i]);
+  }
+  r.AddChart("Satellites, DOP and fix status (quality: 1 fixed, 2 float, 5 single; DOP of the DD satellites)", "t [s]", "",
+             t, {"satellites", "quality", "GDOP", "PDOP", "HDOP", "VDOP"}, {ns, q, gd, pd, hd, vd}, true);
+  const auto f = GnssGeometryFigures(g);
+  auto fmt = [](const nlohmann::json& v, int dgt) { return v.is_number() ? F(v.get<double>(), dgt) : std::string("-"); };
+  r.AddTable({"PDOP median", "PDOP max", "epochs < 5 satellites", "ADOP 1 epoch (median)",
+              "epochs to ADOP 0.3: GPS only", "navigation INS"},
+             {{fmt(f["pdop_median"], 2), fmt(f["pdop_max"], 2), f["epochs_below_5_sats"].dump(),
+               fmt(f["adop_single_epoch_median"], 3), fmt(f["epochs_to_adop_threshold_gps_median"], 0),
+               fmt(f["epochs_to_adop_threshold_ins_median"], 0)}});
+  if (g.w_t_s.empty()) return true;
+  std::vector<double> single;
+  {
+    size_t i = 0;
+    for (double tw : g.w_t_s) {
+      while (i < g.t_s.size() && g.t_s[i] < tw) ++i;
+      single.push_back(i < g.t_s.size() ? g.adop_single[i] : std::numeric_limits<double>::quiet_NaN());
+    }
+  }
+  const std::string W = std::to_string(o.window_epochs);
+  if (AnyFinite(g.w_adop_gps))
+    r.AddChart("ADOP of the mission's geometry (thesis ch. 5): one epoch, and after " + W +
+                   " epochs of a fixing window starting at t (same satellites), GPS only and INS-aided (Table 5.1)",
+               "window start t [s]", "ADOP [cycles]", g.w_t_s,
+               {"1 epoch, GPS only", W + " epochs, GPS only", W + " epochs, navigation INS", W + " epochs, tactical INS"},
+               {single, g.w_adop_gps, g.w_adop_ins[0], g.w_adop_ins[1]}, true);
+  if (AnyFinite(g.w_epochs_gps) || AnyFinite(g.w_epochs_ins[0]))
+    r.AddChart("Epochs of a fixing window starting at t until ADOP <= 0.3 (missing: not within " +
+                   std::to_string(o.max_epochs) + " epochs or the satellite set changed)",
+               "window start t [s]", "epochs", g.w_t_s, {"GPS only", "navigation INS", "tactical INS"},
+               {g.w_epochs_gps, g.w_epochs_ins[0], g.w_epochs_ins[1]});
+  return true;
 }
 
 }  // namespace
@@ -126,32 +213,11 @@ std::string RenderMissionReport(const MissionReportData& d) {
       sdh.push_back(std::hypot(G[i].sd_enu_m.x(), G[i].sd_enu_m.y()));
     }
     r.AddHeading("GNSS");
-    r.AddChart("Satellites and fix status (1 fixed, 2 float, 5 single)", "t [s]", "", t, {"satellites", "quality"}, {ns, q});
-    r.AddChart("GNSS horizontal 1-sigma", "t [s]", "[m]", t, {"sd horizontal"}, {sdh}, true);
-    // ADOP (thesis ch. 5) for the mission's typical satellite count: GPS only and INS-aided
-    // with navigation- and tactical-grade Table 5.1 parameters (good geometry).
-    std::vector<int> counts;
-    for (const auto& f : G) counts.push_back(f.num_sats);
-    std::nth_element(counts.begin(), counts.begin() + counts.size() / 2, counts.end());
-    const int nsat = std::clamp(counts[counts.size() / 2], 4, 12);
-    gnss::AdopOptions ao;
-    ao.num_sats = nsat;
-    ao.epochs = 30;
-    ao.imu = gnss::ImuGrade::kNavigation;
-    const auto nav = gnss::ComputeAdop(ao);
-    ao.imu = gnss::ImuGrade::kTactical;
-    const auto tac = gnss::ComputeAdop(ao);
-    std::vector<double> te, a_gps, a_nav, a_tac;
-    for (size_t i = 0; i < nav.size() && i < tac.size(); ++i) {
-      te.push_back(nav[i].t_s);
-      a_gps.push_back(nav[i].adop_gps);
-      a_nav.push_back(nav[i].adop);
-      a_tac.push_back(tac[i].adop);
+    if (!AddMissionGeometryCharts(r, d.rtk)) {
+      r.AddChart("Satellites and fix status (1 fixed, 2 float, 5 single)", "t [s]", "", t, {"satellites", "quality"}, {ns, q});
+      AddSyntheticAdopChart(r, G);
     }
-    if (!te.empty())
-      r.AddChart("ADOP with " + std::to_string(nsat) + " satellites (the mission's median; thesis Figs 5.2-5.3)",
-                 "t [s]", "ADOP [cycles]", te, {"GPS only", "navigation-grade INS", "tactical-grade INS"},
-                 {a_gps, a_nav, a_tac}, true);
+    r.AddChart("GNSS horizontal 1-sigma", "t [s]", "[m]", t, {"sd horizontal"}, {sdh}, true);
   }
 
   for (const auto& s : d.spectra) {

@@ -14,6 +14,7 @@
 #include "dgpos/fusion/integrate.hpp"
 #include "dgpos/geodesy/wgs84.hpp"
 #include "dgpos/gnss/rtk.hpp"
+#include "dgpos/pipeline/gnss_geometry.hpp"
 #include "dgpos/io/atomic_file.hpp"
 #include "dgpos/io/gnss_solution_io.hpp"
 #include "dgpos/io/imu_io.hpp"
@@ -152,6 +153,10 @@ Result<MissionResult> RunMission(const MissionConfig& m, const std::string& out_
         gnss = gnss::ToGnssSolution(sol);
         Ok(io::WriteRtklibPos(st("gnss.pos"), gnss, "dgpos rtk (combined forward/backward)"));
         rep.rtk = sol;
+        // DOP/ADOP of the flown geometry (docs/adop.md §7), INS grade of the mission.
+        GnssGeometryOptions go;
+        go.imus = {AdopGradeForMission(m.imu_grade)};
+        r.figures["geometry"] = GnssGeometryFigures(ComputeGnssGeometry(sol, go));
         r.figures["rover_epochs"] = rover.epochs.size();
       }
       size_t fixed = 0;

@@ -1,10 +1,12 @@
 #pragma once
 /// @file
 /// Ambiguity Dilution Of Precision (Teunissen 1997; thesis ch. 5, eq. 5.5-5.18): GPS-only
-/// over K epochs and INS-aided, where the INS supplies coordinate differences with a cofactor
-/// q_δ obtained by covariance propagation of a 15-state INS error model (Table 5.1). The
+/// over K epochs and INS-aided, where the INS supplies coordinates with a cofactor q_δ
+/// obtained by covariance propagation of a 15-state INS error model (Table 5.1). The
 /// closed forms (eq. 5.7, 5.17/5.18) are checked against the determinant of the assembled
-/// float-ambiguity covariance (docs/adop.md).
+/// float-ambiguity covariance (docs/adop.md). Also DOP from line-of-sight vectors and ADOP
+/// over a window of epochs of a real (changing) satellite geometry.
+#include <optional>
 #include <string>
 #include <vector>
 #include <Eigen/Core>
@@ -28,6 +30,20 @@ struct InsErrorParams {
 /// Table 5.1 parameters of a grade (kNone: all zero).
 InsErrorParams TableFiveOneParams(ImuGrade g);
 
+/// How the INS coordinate observation enters a K-epoch ADOP (docs/adop.md §2).
+enum class InsAccumulation {
+  /// Thesis (default): eq. 5.17/5.18 with all three weights accumulated over the K epochs,
+  /// K q_p, K q_φ and K q_δ(t_K): every epoch carries code, phase and an INS coordinate of
+  /// the variance at t_K, i.e. Q_â(K) = Q_â,1(q_δ(t_K)) / K and ADOP_K = ADOP_1(t_K)/√K.
+  kRepeated,
+  /// Every epoch i its own, independent INS coordinate of variance q_δ(t_i):
+  /// Q_â(K)⁻¹ = Σ_i Q_â,1(q_δ(t_i))⁻¹ (strongest: ignores the INS error's time correlation).
+  kSum,
+  /// One INS coordinate of variance q_δ(t_K) with the K-epoch pooled code and phase (σ²/K):
+  /// the INS error treated as one realisation (weakest; the model before the thesis check).
+  kOnce,
+};
+
 struct AdopOptions {
   ImuGrade imu = ImuGrade::kNone;
   int num_sats = 5;                  ///< m satellites -> n = m−1 DD ambiguities (one frequency)
@@ -44,6 +60,7 @@ struct AdopOptions {
   bool absolute_ins_position = true;
   /// Eq. 5.12's scalar-weighted baseline (thesis) or the least-squares one.
   bool thesis_weighting = true;
+  InsAccumulation ins_accumulation = InsAccumulation::kRepeated;
   bool Validate(std::string* why) const;
 };
 
@@ -53,11 +70,13 @@ struct AdopEpoch {
   double adop_gps = 0.0;       ///< GPS only, eq. 5.5 with 5.6 accumulated over epochs
   double adop = 0.0;           ///< with the configured IMU (== adop_gps for kNone)
   double adop_closed_form = 0.0;   ///< eq. 5.7 (GPS) / 5.18 (INS), single epoch form
-  double q_delta_m2 = 0.0;     ///< INS coordinate-difference variance used at this epoch [m²]
+  double q_delta_m2 = 0.0;     ///< INS coordinate variance per axis at t_K [m²] (0: no INS)
   double volume_ratio = 1.0;   ///< search-space volume GPS-only / INS-aided (Fig. 5.4)
 };
 
-/// Satellite line-of-sight unit vectors (ECEF-free, local ENU) of the two geometries.
+/// Satellite line-of-sight unit vectors (local ENU, receiver to satellite) of the two
+/// geometries: the extremes of eq. 5.18's polynomial over realistic constellations above a
+/// 10° mask (docs/adop.md §4): good = one sky quadrant (small N), poor = spread over the sky.
 std::vector<Eigen::Vector3d> AdopGeometry(int num_sats, bool good_geometry);
 
 /// Float DD ambiguity covariance [cycles²] of one epoch assembled as a matrix (eq. 5.14):
@@ -81,7 +100,36 @@ double AdopClosedFormGps(int num_sats, double code_sigma_m, double phase_sigma_m
 /// Covariance propagation with the given parameters (docs/adop.md §3).
 std::vector<double> InsPositionVariance(const InsErrorParams& p, double accel_mps2, double dt_s, int steps);
 
-/// The ADOP curve over K epochs.
+/// INS coordinate variance per axis [m²] at times `t_s` (> 0, increasing) since the INS
+/// was last initialised: tr(P_rr)/3 of InsPositionVariance, plus Table 5.1's initial
+/// position variance when `opt.absolute_ins_position`. All zero for ImuGrade::kNone.
+std::vector<double> InsCoordinateVariance(const AdopOptions& opt, const std::vector<double>& t_s);
+
+/// The ADOP curve over K epochs of the synthetic geometry AdopGeometry(num_sats, good).
 std::vector<AdopEpoch> ComputeAdop(const AdopOptions& opt);
+
+/// ADOP after each epoch of a window over a real geometry: `los_enu[i]` are the unit
+/// line-of-sight vectors of the same m satellites (same order) at epoch i, `t_s[i]` the time
+/// since the window start (the first epoch; its INS age), `q_delta_m2[i]` the INS coordinate
+/// variance at epoch i (0 = GPS only). Kinematic: the baseline is re-estimated every epoch,
+/// so epoch informations add, Q_â(K)⁻¹ = Σ_i Q_â,1,i⁻¹, with the INS variance of the
+/// accumulation mode (kRepeated: q_δ at the last epoch for all; kSum: each its own).
+/// Uses opt's sigmas, wavelength, weighting and accumulation; kOnce is not defined for a
+/// changing geometry (std::invalid_argument). Constant geometry: equals ComputeAdop.
+std::vector<AdopEpoch> AdopOverEpochs(const std::vector<std::vector<Eigen::Vector3d>>& los_enu,
+                                      const std::vector<double>& t_s, const std::vector<double>& q_delta_m2,
+                                      const AdopOptions& opt);
+
+/// Dilution of precision of a single-receiver position + clock solution.
+struct Dop {
+  double gdop = 0, pdop = 0, hdop = 0, vdop = 0, tdop = 0;
+};
+/// DOP from unit line-of-sight vectors (local ENU, receiver to satellite), unit weights:
+/// Q = (GᵀG)⁻¹ with rows G_i = (−los_iᵀ, 1). nullopt with fewer than 4 satellites or a
+/// singular geometry.
+std::optional<Dop> ComputeDop(const std::vector<Eigen::Vector3d>& los_enu);
+
+/// Unit line-of-sight vector (ENU) from azimuth (from north, clockwise) and elevation [rad].
+Eigen::Vector3d LosFromAzEl(double azimuth_rad, double elevation_rad);
 
 }  // namespace dgpos::gnss

@@ -82,6 +82,13 @@ struct RtkEpochResult {
   double ratio = 0.0;
   double age_s = 0.0;      ///< rover − base time [s]
   int num_dd = 0;          ///< DD phase rows used
+  /// The satellites of the epoch's DD set (DdEpoch::sats(), num_sats of them): azimuth and
+  /// elevation seen from the base [rad]. For DOP/ADOP of the mission's geometry.
+  struct SatGeometry {
+    SatId sat;
+    double azimuth_rad = 0.0, elevation_rad = 0.0;
+  };
+  std::vector<SatGeometry> sat_geometry;
 };
 
 /// The filter, one epoch at a time (time may run backwards: a backward pass is the same
