@@ -125,6 +125,10 @@ GnssGeometrySeries ComputeGnssGeometry(const std::vector<gnss::RtkEpochResult>& 
   return g;
 }
 
+static int CountFinite(const std::vector<double>& v) {
+  return static_cast<int>(std::count_if(v.begin(), v.end(), [](double x) { return std::isfinite(x); }));
+}
+
 nlohmann::json GnssGeometryFigures(const GnssGeometrySeries& g) {
   nlohmann::json j;
   double pmax = kNaN;
@@ -147,11 +151,13 @@ nlohmann::json GnssGeometryFigures(const GnssGeometrySeries& g) {
   j["adop_threshold"] = g.options.adop_threshold;
   j["adop_windows"] = g.w_t_s.size();
   j["adop_window_gps_median"] = Num(Median(g.w_adop_gps));
-  j["epochs_to_adop_threshold_gps_median"] = Num(Median(g.w_epochs_gps));
+  j["epochs_to_adop_threshold_gps_median"] = Num(Median(g.w_epochs_gps));  // over the windows reaching it
+  j["windows_reaching_threshold_gps"] = CountFinite(g.w_epochs_gps);
   if (!g.options.imus.empty()) {
     j["adop_imu"] = GradeName(g.options.imus.front());
     j["adop_window_ins_median"] = Num(Median(g.w_adop_ins.front()));
     j["epochs_to_adop_threshold_ins_median"] = Num(Median(g.w_epochs_ins.front()));
+    j["windows_reaching_threshold_ins"] = CountFinite(g.w_epochs_ins.front());
   }
   return j;
 }

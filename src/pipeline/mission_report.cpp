@@ -82,11 +82,13 @@ bool AddMissionGeometryCharts(report::HtmlReport& r, const std::vector<gnss::Rtk
              t, {"satellites", "quality", "GDOP", "PDOP", "HDOP", "VDOP"}, {ns, q, gd, pd, hd, vd}, true);
   const auto f = GnssGeometryFigures(g);
   auto fmt = [](const nlohmann::json& v, int dgt) { return v.is_number() ? F(v.get<double>(), dgt) : std::string("-"); };
-  r.AddTable({"PDOP median", "PDOP max", "epochs < 5 satellites", "ADOP 1 epoch (median)",
-              "epochs to ADOP 0.3: GPS only", "navigation INS"},
+  const std::string nw = f["adop_windows"].dump();
+  r.AddTable({"PDOP median", "PDOP max", "epochs < 5 satellites", "epochs without DOP", "ADOP 1 epoch (median)",
+              "epochs to ADOP 0.3, GPS only (median; windows reaching it)", "same, navigation-grade INS"},
              {{fmt(f["pdop_median"], 2), fmt(f["pdop_max"], 2), f["epochs_below_5_sats"].dump(),
-               fmt(f["adop_single_epoch_median"], 3), fmt(f["epochs_to_adop_threshold_gps_median"], 0),
-               fmt(f["epochs_to_adop_threshold_ins_median"], 0)}});
+               f["epochs_without_dop"].dump(), fmt(f["adop_single_epoch_median"], 3),
+               fmt(f["epochs_to_adop_threshold_gps_median"], 0) + " (" + f["windows_reaching_threshold_gps"].dump() + "/" + nw + ")",
+               fmt(f["epochs_to_adop_threshold_ins_median"], 0) + " (" + f["windows_reaching_threshold_ins"].dump() + "/" + nw + ")"}});
   if (g.w_t_s.empty()) return true;
   std::vector<double> single;
   {

@@ -49,7 +49,8 @@ struct GnssGeometrySeries {
 GnssGeometrySeries ComputeGnssGeometry(const std::vector<gnss::RtkEpochResult>& rtk, const GnssGeometryOptions& opt);
 
 /// Key figures for summary.json: PDOP median/max, epochs with fewer than 5 satellites,
-/// median ADOPs and epochs to the threshold (first INS grade of the options).
+/// median ADOPs and epochs to the threshold over the windows that reach it, and how many
+/// do (first INS grade of the options).
 nlohmann::json GnssGeometryFigures(const GnssGeometrySeries& g);
 
 /// The Table 5.1 grade closest to a mission's `imu.grade` (ideal/navigation -> navigation,
