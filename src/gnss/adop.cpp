@@ -99,7 +99,6 @@ std::optional<Dop> ComputeDop(const std::vector<Eigen::Vector3d>& los) {
   Eigen::MatrixXd G(m, 4);
   for (int i = 0; i < m; ++i) G.row(i) << -los[i].transpose(), 1.0;
   const Eigen::Matrix4d GtG = G.transpose() * G;
-  Eigen::LDLT<Eigen::Matrix4d> ldlt(GtG);
   // Rank check on the eigenvalues (a singular geometry, e.g. all satellites on one cone).
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> es(GtG, Eigen::EigenvaluesOnly);
   if (!(es.eigenvalues()(0) > 1e-10 * es.eigenvalues()(3))) return std::nullopt;

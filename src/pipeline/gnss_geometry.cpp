@@ -102,23 +102,25 @@ GnssGeometrySeries ComputeGnssGeometry(const std::vector<gnss::RtkEpochResult>& 
     g.w_t_s.push_back(g.t_s[j]);
     g.w_num_sats.push_back(static_cast<int>(sats0.size()));
     const std::vector<double> zero(wl.size(), 0.0);
-    const auto gps = gnss::AdopOverEpochs(wl, wt, zero, ao);
     const int W = opt.window_epochs;
+    const size_t n1 = std::min(wl.size(), static_cast<size_t>(W));
+    // The first W epochs, then the rest only if the threshold is not reached yet
+    // (kRepeated costs O(K²) per window).
+    auto run = [&](size_t n, const gnss::AdopOptions& o, const std::vector<double>& q) {
+      return gnss::AdopOverEpochs({wl.begin(), wl.begin() + n}, {wt.begin(), wt.begin() + n}, {q.begin(), q.begin() + n}, o);
+    };
+    auto gps = run(n1, ao, zero);
     g.w_adop_gps.push_back(static_cast<int>(gps.size()) >= W ? gps[W - 1].adop_gps : kNaN);
-    g.w_epochs_gps.push_back(EpochsTo(gps, opt.adop_threshold, false));
+    double k_gps = EpochsTo(gps, opt.adop_threshold, false);
+    if (!std::isfinite(k_gps) && wl.size() > n1) k_gps = EpochsTo(run(wl.size(), ao, zero), opt.adop_threshold, false);
+    g.w_epochs_gps.push_back(k_gps);
     for (size_t gi = 0; gi < opt.imus.size(); ++gi) {
       gnss::AdopOptions o = ao;
       o.imu = opt.imus[gi];
-      // kRepeated costs O(K²): the first W epochs, then the rest only if not yet below.
-      const size_t n1 = std::min(wl.size(), static_cast<size_t>(W));
-      auto sub = [&](size_t n) {
-        return gnss::AdopOverEpochs({wl.begin(), wl.begin() + n}, {wt.begin(), wt.begin() + n},
-                                    {qtab[gi].begin(), qtab[gi].begin() + n}, o);
-      };
-      auto r = sub(n1);
+      const auto r = run(n1, o, qtab[gi]);
       double k_ins = EpochsTo(r, opt.adop_threshold, true);
       g.w_adop_ins[gi].push_back(static_cast<int>(r.size()) >= W ? r[W - 1].adop : kNaN);
-      if (!std::isfinite(k_ins) && wl.size() > n1) k_ins = EpochsTo(sub(wl.size()), opt.adop_threshold, true);
+      if (!std::isfinite(k_ins) && wl.size() > n1) k_ins = EpochsTo(run(wl.size(), o, qtab[gi]), opt.adop_threshold, true);
       g.w_epochs_ins[gi].push_back(k_ins);
     }
   }
