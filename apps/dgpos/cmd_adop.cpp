@@ -68,8 +68,11 @@ std::string Plot(const dgpos::gnss::AdopOptions& base) {
     }
   }
   for (size_t ci = 0; ci < curves.size(); ++ci)
-    s << "<text x='" << L + 10 + 150 * (ci % 4) << "' y='" << T + H + 45 + 14 * (ci / 4) << "' fill='" << curves[ci].color << "'>"
+    s << "<text x='" << L + 10 + 210 * (ci % 4) << "' y='" << T + H + 45 + 14 * (ci / 4) << "' fill='" << curves[ci].color << "'>"
       << curves[ci].label << (curves[ci].dash.empty() ? "" : " (dashed)") << "</text>\n";
+  s << "<text x='" << L + 10 << "' y='" << T + H + 45 + 14 * ((curves.size() + 3) / 4) << "' fill='#555'>"
+    << "Curves of equal geometry and different A overlap where the acceleration does not change q_delta (docs/adop.md 5)."
+    << "</text>\n";
   s << "</svg>\n";
   return s.str();
 }
