@@ -69,7 +69,7 @@ struct AdopEpoch {
   double t_s = 0.0;            ///< epoch·dt: time since the INS was initialised
   double adop_gps = 0.0;       ///< GPS only, eq. 5.5 with 5.6 accumulated over epochs
   double adop = 0.0;           ///< with the configured IMU (== adop_gps for kNone)
-  double adop_closed_form = 0.0;   ///< eq. 5.7 (GPS) / 5.18 (INS), single epoch form
+  double adop_closed_form = 0.0;   ///< eq. 5.7 (GPS) / 5.18 (INS); NaN where none exists (kSum, AdopOverEpochs)
   double q_delta_m2 = 0.0;     ///< INS coordinate variance per axis at t_K [m²] (0: no INS)
   double volume_ratio = 1.0;   ///< search-space volume GPS-only / INS-aided (Fig. 5.4)
 };
