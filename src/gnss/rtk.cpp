@@ -89,6 +89,7 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
 
   DdEpoch dd = DdEpoch::Build(rover, base, nav, r_base_e, opt_.dd);
   res.num_sats = static_cast<int>(dd.sats().size());
+  for (const auto& s : dd.sats()) res.sat_geometry.push_back({s.sat, s.azimuth_rad, s.elevation_rad});
   // Slip flags per SD ambiguity (either receiver).
   const std::set<AmbKey> slipped = SlippedAmbiguities(rover, slips_r, base, slips_b);
   // Ambiguity states: add new, reset slipped, drop long-unseen.
