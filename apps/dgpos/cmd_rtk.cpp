@@ -13,9 +13,10 @@
 namespace {
 
 struct Opts {
-  std::string rover, base, out, mode = "kinematic", direction = "combined", base_xyz, exclude, iono = "off";
+  std::string rover, base, out, mode = "kinematic", direction = "combined", base_xyz, exclude, iono = "auto";
   std::vector<std::string> nav;
   double elevation_mask_deg = 10.0, ratio = 3.0, code_sigma = 0.3, phase_sigma = 0.003;
+  double iono_prior = 1.5, tropo_prior = 0.3, success = 0.999;
   bool no_l2 = false, no_hold = false;
   int hold_after = 1;
 };
@@ -43,7 +44,10 @@ DGPOS_COMMAND("rtk", "DD carrier-phase (RTK) positioning of a rover against a ba
   sub.add_option("--phase-sigma", o->phase_sigma, "Zenith phase sigma [m] (default 0.003)");
   sub.add_option("--exclude", o->exclude, "Satellites to exclude, e.g. G05,G12");
   sub.add_flag("--no-l2", o->no_l2, "Use L1 only");
-  sub.add_option("--iono", o->iono, "off|estimate|auto: differential ionosphere states (estimate: experimental)");
+  sub.add_option("--iono", o->iono, "off|estimate|auto: differential ionosphere states and long-baseline ambiguity resolution (default auto: on above a 10-km baseline)");
+  sub.add_option("--iono-prior", o->iono_prior, "Long baselines: SD ionosphere prior [ppm of baseline, / sin el] (default 1.5)");
+  sub.add_option("--tropo-prior", o->tropo_prior, "Long baselines: SD troposphere prior [ppm, / sin el]; 0 = no troposphere states (default 0.3)");
+  sub.add_option("--success-rate", o->success, "Long baselines: bootstrapped success-rate bound of a partial fix (default 0.999)");
   sub.add_flag("--no-hold", o->no_hold, "Disable fix-and-hold");
   sub.add_option("--hold-after", o->hold_after, "Hold only after N consecutive fixed epochs (default 1)");
   sub.add_option("--out", o->out, "Output RTKLIB .pos file")->required();
@@ -72,6 +76,9 @@ DGPOS_COMMAND("rtk", "DD carrier-phase (RTK) positioning of a rover against a ba
     opt.ratio_threshold = o->ratio;
     opt.fix_and_hold = !o->no_hold;
     opt.hold_after_epochs = o->hold_after;
+    opt.iono_prior_ppm = o->iono_prior;
+    opt.tropo_prior_ppm = o->tropo_prior;
+    opt.min_success_rate = o->success;
     if (!o->exclude.empty()) {
       std::stringstream ss(o->exclude);
       std::string tok;

@@ -25,6 +25,12 @@ bool RtkOptions::Validate(std::string* why) const {
   if (min_fix_dd < 1) return fail("min_fix_dd must be >= 1");
   if (hold_after_epochs < 1) return fail("hold_after_epochs must be >= 1");
   if (!(max_age_s >= 0.0)) return fail("max_age must be >= 0");
+  if (!(iono_prior_ppm >= 0.0) || !(tropo_prior_ppm >= 0.0)) return fail("iono/tropo prior must be >= 0 ppm");
+  if (!(iono_process_noise_m2ps >= 0.0) || !(tropo_process_noise_m2ps >= 0.0)) return fail("iono/tropo process noise must be >= 0");
+  if (!(min_success_rate >= 0.0 && min_success_rate < 1.0)) return fail("min success rate must be in [0, 1)");
+  if (!(min_fix_age_s >= 0.0)) return fail("min fix age must be >= 0");
+  if (long_hold_after_epochs < 1) return fail("long_hold_after_epochs must be >= 1");
+  if (!(fix_residual_gate_m > 0.0) || !(held_innovation_gate_m > 0.0)) return fail("residual gates must be > 0");
   return true;
 }
 
@@ -69,6 +75,7 @@ void RtkFilter::AddOrResetAmbiguity(const AmbKey& k, double value_cyc, double si
   P_.row(idx).setZero();
   P_.col(idx).setZero();
   P_(idx, idx) = sigma * sigma;
+  amb_since_[k] = t_prev_;
 }
 
 void RtkFilter::Predict(double dt) {
@@ -91,7 +98,10 @@ void RtkFilter::Predict(double dt) {
     P_.block<3, 3>(3, 3) += q * adt * Eigen::Matrix3d::Identity();
   }
   for (int i = 6; i < static_cast<int>(x_.size()); ++i)
-    P_(i, i) += (amb_[i - 6].freq == kIonoFreq ? opt_.iono_process_noise_m2ps : opt_.amb_process_noise_cyc2ps) * adt;
+    P_(i, i) += (amb_[i - 6].freq == kIonoFreq    ? opt_.iono_process_noise_m2ps
+                 : amb_[i - 6].freq == kTropoFreq ? opt_.tropo_process_noise_m2ps
+                                                  : opt_.amb_process_noise_cyc2ps) *
+                adt;
 }
 
 RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, const NavData& nav,
@@ -147,15 +157,11 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
       amb_last_seen_[k] = rover.t;
     }
   const double baseline_m = (x_.head<3>() - r_base_e).norm();
-  if (estimate_iono_)
-    for (const auto& s : dd.sats()) {
-      const AmbKey k{s.sat, kIonoFreq};
-      if (StateIndex(k) < 0) {
-        const double sig = std::max(0.005, opt_.iono_prior_ppm * 1e-6 * baseline_m) / std::max(0.1, std::sin(s.elevation_rad));
-        AddOrResetAmbiguity(k, 0.0, sig);
-      }
-      amb_last_seen_[k] = rover.t;
-    }
+  // kAuto switches the ionosphere states on once the baseline exceeds the threshold (a rover
+  // that starts near the base and flies away); never off again within a pass.
+  if (!estimate_iono_ && opt_.iono == IonoMode::kAuto && spp.ok && (spp.r_e - r_base_e).norm() > opt_.iono_auto_baseline_m)
+    estimate_iono_ = true;
+  if (estimate_iono_) AddIonoStates(dd, baseline_m, rover.t);
   for (int i = static_cast<int>(amb_.size()) - 1; i >= 0; --i) {
     const auto it = amb_last_seen_.find(amb_[i]);
     if (it == amb_last_seen_.end() || std::abs(SecondsBetween(rover.t, it->second)) > opt_.slip.max_gap_s) {
@@ -171,27 +177,9 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
     const int m = static_cast<int>(lin.rows.size());
     if (m == 0) break;
     const int n = static_cast<int>(x_.size());
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m, n);
-    Eigen::VectorXd v = lin.residual_m;
-    H.leftCols(3) = lin.H_r_e;
-    for (int k = 0; k < m; ++k) {
-      const DdRow& r = lin.rows[k];
-      if (estimate_iono_) {
-        // L1 slant delay I: code +γ_f I, phase −γ_f I, γ_f = (f1/f_f)².
-        const double g = r.freq == 0 ? 1.0 : (kFreqL1 / kFreqL2) * (kFreqL1 / kFreqL2);
-        const double sign = r.is_phase ? -g : g;
-        const int is = StateIndex(AmbKey{r.amb_sat.sat, kIonoFreq}), ir = StateIndex(AmbKey{r.amb_ref.sat, kIonoFreq});
-        H(k, is) += sign;
-        H(k, ir) -= sign;
-        v(k) -= sign * (x_(is) - x_(ir));
-      }
-      if (!r.is_phase) continue;
-      const int i = StateIndex(r.amb_sat), j = StateIndex(r.amb_ref);
-      const double lam = Wavelength(r.freq);
-      H(k, i) += lam;
-      H(k, j) -= lam;
-      v(k) -= lam * (x_(i) - x_(j));
-    }
+    Eigen::MatrixXd H;
+    Eigen::VectorXd v;
+    Innovations(lin, x_, &v, &H);
     const Eigen::MatrixXd PHt = P_ * H.transpose();
     const Eigen::MatrixXd S = H * PHt + lin.R;
     // Outlier test on phase rows: normalised innovation and an absolute gate.
@@ -199,7 +187,10 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
     if (pass < 2) {
       for (int k = 0; k < m; ++k) {
         if (!lin.rows[k].is_phase) continue;
-        if (std::abs(v(k)) > std::max(opt_.innovation_gate_m, 6.0 * std::sqrt(S(k, k)))) {
+        // Long baselines: a held (tight) ambiguity that is wrong shows as a phase innovation of a
+        // fraction of a cycle, far below the 3-m gate made for undetected slips.
+        const double gate = estimate_iono_ ? opt_.held_innovation_gate_m : opt_.innovation_gate_m;
+        if (std::abs(v(k)) > std::max(gate, 6.0 * std::sqrt(S(k, k)))) {
           const DdRow& r = lin.rows[k];
           const AmbKey key = r.amb_sat;
           const auto& sat = dd.sats()[r.sat_index];
@@ -246,44 +237,16 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
   }
 
   // Ambiguity resolution on the DD combinations of the SD states.
+  if (estimate_iono_) {
+    ResolveLongBaseline(dd, lin, &res);
+    return res;
+  }
   std::vector<std::pair<int, int>> dd_pairs;  // (state of sat, state of ref)
-  std::vector<std::pair<int, int>> l1_pairs;
-  std::map<SatId, std::array<std::pair<int, int>, 2>> by_sat;
-  std::map<SatId, int> by_sat_mask;
   for (const auto& r : lin.rows) {
     if (!r.is_phase) continue;
     const auto& sat = dd.sats()[r.sat_index];
     if (sat.elevation_rad < opt_.dd.elevation_mask_rad) continue;
-    const std::pair<int, int> pr{StateIndex(r.amb_sat), StateIndex(r.amb_ref)};
-    dd_pairs.push_back(pr);
-    if (r.freq == 0) l1_pairs.push_back(pr);
-    if (dd.reference(0) >= 0 && r.amb_ref.sat == dd.sats()[dd.reference(0)].sat) {
-      by_sat[sat.sat][r.freq] = pr;
-      by_sat_mask[sat.sat] |= 1 << r.freq;
-    }
-  }
-  const int n = static_cast<int>(x_.size());
-  if (estimate_iono_) {
-    // Long baselines (docs/gnss.md §10): wide-lane DDs N1 − N2 first, held when the ratio
-    // passes, then the L1 DDs with the wide lane in the covariance.
-    std::vector<Eigen::RowVectorXd> rows;
-    if (dd.reference(0) >= 0 && dd.reference(1) >= 0 && dd.sats()[dd.reference(0)].sat == dd.sats()[dd.reference(1)].sat)
-      for (const auto& [sat, prs] : by_sat) {
-        if (by_sat_mask[sat] != 3) continue;
-        Eigen::RowVectorXd t = Eigen::RowVectorXd::Zero(n);
-        t(prs[0].first) += 1.0;
-        t(prs[0].second) -= 1.0;
-        t(prs[1].first) -= 1.0;
-        t(prs[1].second) += 1.0;
-        rows.push_back(t);
-      }
-    if (static_cast<int>(rows.size()) >= opt_.min_fix_dd) {
-      Eigen::MatrixXd T(static_cast<int>(rows.size()), n);
-      for (size_t k = 0; k < rows.size(); ++k) T.row(static_cast<int>(k)) = rows[k];
-      const AmbiguityFix wl = FixAmbiguityCombination(x_, P_, T, opt_.ratio_threshold);
-      if (wl.fixed) HoldDdAmbiguities(wl, opt_.hold_sigma_cyc, &x_, &P_);
-    }
-    dd_pairs = l1_pairs;
+    dd_pairs.push_back({StateIndex(r.amb_sat), StateIndex(r.amb_ref)});
   }
   if (static_cast<int>(dd_pairs.size()) >= opt_.min_fix_dd) {
     const AmbiguityFix fix = FixDdAmbiguities(x_, P_, dd_pairs, opt_.ratio_threshold);
@@ -303,6 +266,215 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
     consecutive_fixes_ = 0;
   }
   return res;
+}
+
+void RtkFilter::Innovations(const DdLinearization& lin, const Eigen::VectorXd& x, Eigen::VectorXd* v_out,
+                            Eigen::MatrixXd* H_out) const {
+  const int m = static_cast<int>(lin.rows.size());
+  const int n = static_cast<int>(x.size());
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m, n);
+  Eigen::VectorXd v = lin.residual_m;
+  H.leftCols(3) = lin.H_r_e;
+  for (int k = 0; k < m; ++k) {
+    const DdRow& r = lin.rows[k];
+    if (estimate_iono_) {
+      // L1 slant delay I: code +γ_f I, phase −γ_f I, γ_f = (f1/f_f)².
+      const double g = r.freq == 0 ? 1.0 : (kFreqL1 / kFreqL2) * (kFreqL1 / kFreqL2);
+      const double sign = r.is_phase ? -g : g;
+      const int is = StateIndex(AmbKey{r.amb_sat.sat, kIonoFreq}), ir = StateIndex(AmbKey{r.amb_ref.sat, kIonoFreq});
+      H(k, is) += sign;
+      H(k, ir) -= sign;
+      v(k) -= sign * (x(is) - x(ir));
+    }
+    if (estimate_iono_ && opt_.tropo_prior_ppm > 0.0) {
+      // Residual slant troposphere (non-dispersive: code and phase alike).
+      const int is = StateIndex(AmbKey{r.amb_sat.sat, kTropoFreq}), ir = StateIndex(AmbKey{r.amb_ref.sat, kTropoFreq});
+      H(k, is) += 1.0;
+      H(k, ir) -= 1.0;
+      v(k) -= x(is) - x(ir);
+    }
+    if (!r.is_phase) continue;
+    const int i = StateIndex(r.amb_sat), j = StateIndex(r.amb_ref);
+    const double lam = Wavelength(r.freq);
+    H(k, i) += lam;
+    H(k, j) -= lam;
+    v(k) -= lam * (x(i) - x(j));
+  }
+  *v_out = v;
+  *H_out = H;
+}
+
+void RtkFilter::AddIonoStates(const DdEpoch& dd, double baseline_m, GpsTime t) {
+  for (const auto& s : dd.sats()) {
+    const double m = 1.0 / std::max(0.1, std::sin(s.elevation_rad));
+    const AmbKey k{s.sat, kIonoFreq};
+    if (StateIndex(k) < 0) AddOrResetAmbiguity(k, 0.0, std::max(0.005, opt_.iono_prior_ppm * 1e-6 * baseline_m) * m);
+    amb_last_seen_[k] = t;
+    if (opt_.tropo_prior_ppm > 0.0) {
+      const AmbKey kt{s.sat, kTropoFreq};
+      if (StateIndex(kt) < 0) AddOrResetAmbiguity(kt, 0.0, std::max(0.002, opt_.tropo_prior_ppm * 1e-6 * baseline_m) * m);
+      amb_last_seen_[kt] = t;
+    }
+  }
+}
+
+// Long baselines (docs/gnss.md §10): (1) wide-lane DDs (N1 − N2)_s − (N1 − N2)_r by partial
+// fixing on the filter's float solution; (2) L1 DDs of the wide-lane-fixed satellites on the
+// state conditioned on the wide lanes, partial; (3) the fixed solution's DD phase residuals
+// must stay within the gate; (4) the fixed integers are held only after
+// `long_hold_after_epochs` consecutive fixes without a change of any (sat, ref) integer.
+void RtkFilter::ResolveLongBaseline(const DdEpoch& dd, const DdLinearization& lin, RtkEpochResult* res) {
+  auto no_fix = [&]() { consecutive_fixes_ = 0; };
+  const int iref = dd.reference(0);
+  if (iref < 0) return no_fix();
+  const SatId rs = dd.sats()[iref].sat;
+  const int r1 = StateIndex({rs, 0}), r2 = StateIndex({rs, 1});
+  if (r1 < 0 || r2 < 0) return no_fix();
+  auto age = [&](const AmbKey& k) {
+    const auto it = amb_since_.find(k);
+    return it == amb_since_.end() ? 0.0 : std::abs(SecondsBetween(t_prev_, it->second));
+  };
+  const double ref_age = std::min(age({rs, 0}), age({rs, 1}));
+  // Satellites with L1 and L2 phase rows against the L1 reference in this epoch's model.
+  std::set<SatId> with_phase[2];
+  for (const auto& r : lin.rows)
+    if (r.is_phase) with_phase[r.freq].insert(r.amb_sat.sat);
+  struct Cand {
+    SatId sat;
+    int i1, i2;
+    double el;
+  };
+  std::vector<Cand> cands;
+  for (const auto& s : dd.sats()) {
+    if (s.sat == rs || s.elevation_rad < opt_.dd.elevation_mask_rad) continue;
+    if (!with_phase[0].count(s.sat) || !with_phase[1].count(s.sat)) continue;
+    const int i1 = StateIndex({s.sat, 0}), i2 = StateIndex({s.sat, 1});
+    if (i1 < 0 || i2 < 0) continue;
+    if (std::min({age({s.sat, 0}), age({s.sat, 1}), ref_age}) < opt_.min_fix_age_s) continue;  // newly risen / slipped
+    cands.push_back({s.sat, i1, i2, s.elevation_rad});
+  }
+  const int n = static_cast<int>(x_.size());
+  const int nc = static_cast<int>(cands.size());
+  if (nc < opt_.min_fix_dd) return no_fix();
+  PartialFixOptions po;
+  po.ratio_threshold = opt_.ratio_threshold;
+  po.min_success_rate = opt_.min_success_rate;
+  po.min_rows = opt_.min_fix_dd;
+  Eigen::MatrixXd Tw = Eigen::MatrixXd::Zero(nc, n);
+  std::vector<double> prio(nc);
+  for (int k = 0; k < nc; ++k) {
+    Tw(k, cands[k].i1) = 1.0;
+    Tw(k, r1) = -1.0;
+    Tw(k, cands[k].i2) = -1.0;
+    Tw(k, r2) = 1.0;
+    prio[k] = cands[k].el;
+  }
+  const AmbiguityFix wl = FixPartialAmbiguities(x_, P_, Tw, prio, po);
+  if (!wl.fixed) return no_fix();
+  // L1 DDs of the wide-lane-fixed satellites, on the state conditioned on the wide lanes.
+  const int nw = static_cast<int>(wl.rows.size());
+  Eigen::MatrixXd T1 = Eigen::MatrixXd::Zero(nw, n);
+  std::vector<double> prio1(nw);
+  for (int k = 0; k < nw; ++k) {
+    T1(k, cands[wl.rows[k]].i1) = 1.0;
+    T1(k, r1) = -1.0;
+    prio1[k] = cands[wl.rows[k]].el;
+  }
+  const AmbiguityFix nl = FixPartialAmbiguities(wl.x_fixed, wl.P_fixed, T1, prio1, po);
+  res->ratio = nl.ratio;
+  if (!nl.fixed) return no_fix();
+  // Validation: DD phase residuals of the fixed solution (re-linearised there).
+  const DdLinearization lf = dd.Linearize(nl.x_fixed.head<3>());
+  Eigen::VectorXd v;
+  Eigen::MatrixXd H;
+  Innovations(lf, nl.x_fixed, &v, &H);
+  for (int k = 0; k < static_cast<int>(lf.rows.size()); ++k)
+    if (lf.rows[k].is_phase && std::abs(v(k)) > std::max(opt_.fix_residual_gate_m, 5.0 * std::sqrt(lf.R(k, k))))
+      return no_fix();
+  res->r_e = nl.x_fixed.head<3>();
+  res->v_e = nl.x_fixed.segment<3>(3);
+  res->cov_r_e = nl.P_fixed.block<3, 3>(0, 0);
+  res->quality = 1;
+  // Consistency of the integers with the previous fixes of the same (sat, ref) pairs.
+  bool consistent = true;
+  std::vector<std::pair<SatId, std::pair<double, double>>> now;
+  for (int k = 0; k < static_cast<int>(nl.rows.size()); ++k) {
+    const int c = wl.rows[nl.rows[k]];
+    const double n1 = nl.z(k), nw_k = wl.z(nl.rows[k]);
+    now.push_back({cands[c].sat, {n1, nw_k}});
+    const auto it = last_fix_.find({cands[c].sat, rs});
+    if (it != last_fix_.end() && (it->second.first != n1 || it->second.second != nw_k)) consistent = false;
+  }
+  for (const auto& [sat, val] : now) last_fix_[{sat, rs}] = val;
+  consecutive_fixes_ = consistent ? consecutive_fixes_ + 1 : 1;
+  if (opt_.fix_and_hold && consecutive_fixes_ >= opt_.long_hold_after_epochs) {
+    const int nf = static_cast<int>(nl.rows.size());
+    AmbiguityFix hold;
+    hold.T = Eigen::MatrixXd(2 * nf, n);
+    hold.z = Eigen::VectorXd(2 * nf);
+    for (int k = 0; k < nf; ++k) {
+      hold.T.row(k) = T1.row(nl.rows[k]);
+      hold.z(k) = nl.z(k);
+      hold.T.row(nf + k) = Tw.row(wl.rows[nl.rows[k]]);
+      hold.z(nf + k) = wl.z(nl.rows[k]);
+    }
+    HoldDdAmbiguities(hold, opt_.hold_sigma_cyc, &x_, &P_);
+  }
+}
+
+double BootstrapSuccessRate(const Eigen::MatrixXd& Q) {
+  Eigen::MatrixXd L;
+  Eigen::VectorXd d;
+  if (Q.rows() == 0 || !LtdlDecomposition(Q, &L, &d)) return 0.0;
+  double p = 1.0;
+  for (int i = 0; i < d.size(); ++i) p *= std::erf(1.0 / (2.0 * std::sqrt(2.0 * d(i))));  // 2Φ(1/(2σ)) − 1
+  return p;
+}
+
+AmbiguityFix FixPartialAmbiguities(const Eigen::VectorXd& x, const Eigen::MatrixXd& P, const Eigen::MatrixXd& T,
+                                   const std::vector<double>& priority, const PartialFixOptions& opt) {
+  std::vector<int> active(static_cast<size_t>(T.rows()));
+  for (int i = 0; i < static_cast<int>(T.rows()); ++i) active[i] = i;
+  AmbiguityFix best;
+  while (static_cast<int>(active.size()) >= std::max(1, opt.min_rows)) {
+    const int m = static_cast<int>(active.size());
+    Eigen::MatrixXd Ts(m, T.cols());
+    for (int k = 0; k < m; ++k) Ts.row(k) = T.row(active[k]);
+    const Eigen::VectorXd a = Ts * x;
+    Eigen::MatrixXd Qa = Ts * P * Ts.transpose();
+    Qa = 0.5 * (Qa + Qa.transpose());
+    auto lr = Lambda(a, Qa, 2);
+    if (lr.ok()) {
+      const Eigen::MatrixXd Qz = lr.value().Z.transpose() * Qa * lr.value().Z;
+      const double ps = BootstrapSuccessRate(0.5 * (Qz + Qz.transpose()));
+      const double ratio = RatioTestValue(lr.value());
+      if (active.size() == static_cast<size_t>(T.rows()) || ratio > best.ratio) {
+        best.ratio = ratio;
+        best.success_rate = ps;
+      }
+      if (ratio >= opt.ratio_threshold && ps >= opt.min_success_rate) {
+        AmbiguityFix f;
+        f.T = Ts;
+        f.z = lr.value().candidates[0];
+        f.ratio = ratio;
+        f.success_rate = ps;
+        f.rows = active;
+        const Eigen::MatrixXd PTt = P * Ts.transpose();
+        const Eigen::LDLT<Eigen::MatrixXd> Ql(Qa);
+        f.x_fixed = x - PTt * Ql.solve(a - f.z);
+        f.P_fixed = P - PTt * Ql.solve(PTt.transpose());
+        f.P_fixed = 0.5 * (f.P_fixed + f.P_fixed.transpose());
+        f.fixed = true;
+        return f;
+      }
+    }
+    // Drop the lowest-priority row and retry.
+    size_t worst = 0;
+    for (size_t k = 1; k < active.size(); ++k)
+      if (priority[active[k]] < priority[active[worst]]) worst = k;
+    active.erase(active.begin() + static_cast<long>(worst));
+  }
+  return best;
 }
 
 AmbiguityFix FixDdAmbiguities(const Eigen::VectorXd& x, const Eigen::MatrixXd& P,

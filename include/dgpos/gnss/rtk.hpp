@@ -40,10 +40,23 @@ struct RtkOptions {
   double hold_sigma_cyc = 0.001;
   double max_age_s = 30.0;            ///< base/rover epochs further apart are not paired
   double innovation_gate_m = 3.0;     ///< phase residuals above this reset that ambiguity
-  IonoMode iono = IonoMode::kOff;     ///< kEstimate: experimental (float only on the 35-km tests)
+  /// kAuto (default): iono states from the first epoch whose baseline exceeds
+  /// `iono_auto_baseline_m` (short baselines keep the plain model). docs/gnss.md §10.
+  IonoMode iono = IonoMode::kAuto;
   double iono_auto_baseline_m = 10e3;
-  double iono_prior_ppm = 2.0;        ///< prior SD iono sigma: ppm × baseline / sin(el)
+  double iono_prior_ppm = 1.5;        ///< prior SD iono sigma: ppm × baseline / sin(el)
   double iono_process_noise_m2ps = 1e-7;  ///< SD iono random walk [m²/s]
+  /// Residual slant troposphere per satellite (SD state, code and phase alike) with prior
+  /// sigma ppm × baseline / sin(el), with the ionosphere states; 0 = no troposphere states.
+  double tropo_prior_ppm = 0.3;
+  double tropo_process_noise_m2ps = 1e-8;  ///< SD troposphere random walk [m²/s]
+  // Long-baseline ambiguity resolution (iono states on): wide lane, then L1, each by partial
+  // fixing (FixPartialAmbiguities), validated, held only after consecutive consistent fixes.
+  double min_success_rate = 0.999;    ///< bootstrapped success-rate bound of a (partial) fix
+  double min_fix_age_s = 30.0;        ///< ambiguities (re)initialised more recently are not fixed
+  int long_hold_after_epochs = 10;    ///< hold after this many consecutive consistent fixes
+  double fix_residual_gate_m = 0.04;  ///< fixed-solution DD phase residual gate (also ≥ 5σ)
+  double held_innovation_gate_m = 0.10;  ///< phase innovation gate resetting an ambiguity (long mode)
   bool Validate(std::string* why) const;
 };
 
@@ -53,8 +66,10 @@ struct RtkOptions {
 /// covariance conditioned on the best integer vector z:
 ///   x_fix = x − P Tᵀ Q_a⁻¹ (a − z),  P_fix = P − P Tᵀ Q_a⁻¹ T P.
 struct AmbiguityFix {
-  bool fixed = false;        ///< ratio >= threshold
+  bool fixed = false;        ///< ratio >= threshold (and, for partial fixing, the success rate)
   double ratio = 0.0;        ///< sqnorm2 / sqnorm1
+  double success_rate = 0.0; ///< bootstrapped success rate of the fixed set (partial fixing)
+  std::vector<int> rows;     ///< partial fixing: rows of the candidate T that were fixed
   Eigen::VectorXd z;         ///< best integer DD vector [cycles]
   Eigen::MatrixXd T;         ///< DD operator on the state (nd × n)
   Eigen::VectorXd x_fixed;   ///< conditioned state (valid when fixed)
@@ -67,6 +82,24 @@ AmbiguityFix FixDdAmbiguities(const Eigen::VectorXd& x, const Eigen::MatrixXd& P
 /// Same for any integer combinations T x of the state (rows of integers), e.g. wide lanes.
 AmbiguityFix FixAmbiguityCombination(const Eigen::VectorXd& x, const Eigen::MatrixXd& P, const Eigen::MatrixXd& T,
                                      double ratio_threshold);
+
+/// Bootstrapped success rate (Teunissen 1998) P = Π_i (2Φ(1 / (2√d_i)) − 1) of the
+/// conditional variances d_i of Q = Lᵀ diag(d) L: a lower bound of the integer least-squares
+/// success rate. Pass the decorrelated covariance Zᵀ Q Z (LAMBDA's) for the tightest bound.
+double BootstrapSuccessRate(const Eigen::MatrixXd& Q);
+
+struct PartialFixOptions {
+  double ratio_threshold = 3.0;
+  double min_success_rate = 0.999;
+  int min_rows = 4;              ///< smallest subset tried
+};
+/// Partial ambiguity resolution: LAMBDA on the rows of the integer combinations `T` (nd × n)
+/// of the state; when the set does not validate (ratio >= threshold AND bootstrapped
+/// success rate of the decorrelated set >= bound), drop the row of lowest `priority`
+/// (e.g. elevation) and retry, down to `min_rows`. Returned T, z, rows describe the fixed
+/// subset; x_fixed, P_fixed the state conditioned on it.
+AmbiguityFix FixPartialAmbiguities(const Eigen::VectorXd& x, const Eigen::MatrixXd& P, const Eigen::MatrixXd& T,
+                                   const std::vector<double>& priority, const PartialFixOptions& opt);
 
 /// Apply fixed DDs as pseudo-measurements T x = z with sigma `sigma_cyc` (fix-and-hold).
 void HoldDdAmbiguities(const AmbiguityFix& fix, double sigma_cyc, Eigen::VectorXd* x, Eigen::MatrixXd* P);
@@ -99,12 +132,20 @@ class RtkFilter {
   void AddOrResetAmbiguity(const AmbKey& k, double value_cyc, double sigma);
   int StateIndex(const AmbKey& k) const;
   void RemoveState(int idx);
+  /// Phase/code innovations of `lin` at state `x` and the design matrix over the state.
+  void Innovations(const DdLinearization& lin, const Eigen::VectorXd& x, Eigen::VectorXd* v, Eigen::MatrixXd* H) const;
+  void AddIonoStates(const DdEpoch& dd, double baseline_m, GpsTime t);
+  /// Long-baseline ambiguity resolution (wide lane, then L1, partial, validated, held).
+  void ResolveLongBaseline(const DdEpoch& dd, const DdLinearization& lin, RtkEpochResult* res);
   RtkOptions opt_;
   Eigen::VectorXd x_;     ///< [r_e(3), v_e(3), SD ambiguities [cycles]]
   Eigen::MatrixXd P_;
-  std::vector<AmbKey> amb_;   ///< ambiguity (or ionosphere, freq == kIonoFreq) of state 6 + i
+  std::vector<AmbKey> amb_;   ///< ambiguity, ionosphere (kIonoFreq) or troposphere (kTropoFreq) of state 6 + i
   static constexpr int kIonoFreq = -1;
+  static constexpr int kTropoFreq = -2;   ///< residual slant troposphere state (long baselines)
   std::map<AmbKey, GpsTime> amb_last_seen_;
+  std::map<AmbKey, GpsTime> amb_since_;    ///< (re)initialisation time of each SD ambiguity
+  std::map<std::pair<SatId, SatId>, std::pair<double, double>> last_fix_;  ///< (sat, ref) -> (N1, N_WL)
   bool initialised_ = false;
   bool estimate_iono_ = false;
   int consecutive_fixes_ = 0;

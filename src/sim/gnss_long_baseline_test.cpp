@@ -1,0 +1,144 @@
+// Simulator -> RTK on a 35-km baseline (the thesis' base distance), docs/gnss.md §10: the
+// automatic ionosphere mode, partial wide-lane/L1 fixing and its wrong-fix protection.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "dgpos/core/units.hpp"
+#include "dgpos/geodesy/wgs84.hpp"
+#include "dgpos/gnss/rtk.hpp"
+#include "dgpos/sim/gnss_sim.hpp"
+
+namespace dgpos::sim {
+namespace {
+
+// 24 satellites, 6 planes at 55 deg, circular orbits, perfect clocks (no files needed).
+gnss::NavData Constellation(GpsTime toe) {
+  gnss::NavData nav;
+  int prn = 1;
+  for (int p = 0; p < 6; ++p)
+    for (int k = 0; k < 4; ++k) {
+      gnss::Ephemeris e;
+      e.sat = gnss::SatId{gnss::System::kGps, prn++};
+      e.toe = e.toc = toe;
+      e.sqrt_a = 5153.7;
+      e.i0 = 55.0 * kDeg;
+      e.omega0 = p * 60.0 * kDeg;
+      e.m0 = (k * 90.0 + p * 15.0) * kDeg;
+      e.fit_interval_h = 4.0;
+      e.sv_accuracy_m = 2.0;
+      nav.eph.push_back(e);
+    }
+  return nav;
+}
+
+constexpr double kLat0 = 50.9 * kDeg, kLon0 = 6.46 * kDeg, kH0 = 150.0;
+
+// Circle of radius 1 km at 60 m/s, 900 m above the base, centred 24.75 km east and north
+// of it (35 km, the demo's geometry); 10 Hz, level.
+Trajectory FarCircle(GpsTime t0, double seconds) {
+  Trajectory tr;
+  const geodesy::Geodetic base{kLat0, kLon0, kH0};
+  const double R = 1000.0, w = 60.0 / R;
+  for (int i = 0; i <= static_cast<int>(seconds * 10); ++i) {
+    const double t = 0.1 * i;
+    const Eigen::Vector3d d(24750.0 + R * std::cos(w * t), 24750.0 + R * std::sin(w * t), 900.0);
+    const geodesy::Geodetic g = geodesy::FromEnuOffset(base, d);
+    TrajectoryRecord r;
+    r.t = t0 + SecondsToNs(t);
+    r.lat_rad = g.lat;
+    r.lon_rad = g.lon;
+    r.h_m = g.h;
+    r.v_eb_l = Eigen::Vector3d(-R * w * std::sin(w * t), R * w * std::cos(w * t), 0.0);
+    tr.records.push_back(r);
+  }
+  return tr;
+}
+
+struct Score {
+  int epochs = 0, fixed = 0, wrong = 0;
+  double rms_fixed = 0.0;
+};
+
+Score Evaluate(const std::vector<gnss::RtkEpochResult>& res, const Trajectory& tr) {
+  Score s;
+  double s2 = 0.0;
+  for (const auto& r : res) {
+    ++s.epochs;
+    if (r.quality != 1) continue;
+    const auto rec = InterpolateTrajectory(tr, r.t).value();
+    const Eigen::Vector3d truth = geodesy::EcefFromGeodetic({rec.lat_rad, rec.lon_rad, rec.h_m});  // lever arm 0
+    const double e = (r.r_e - truth).norm();
+    ++s.fixed;
+    s.wrong += e > 0.05;
+    s2 += e * e;
+  }
+  s.rms_fixed = s.fixed ? std::sqrt(s2 / s.fixed) : 0.0;
+  return s;
+}
+
+class LongBaseline : public ::testing::Test {
+ protected:
+  static constexpr double kSeconds = 1500.0;  // 25 min at 1 Hz
+  void Simulate(double iono_ppm, double tropo_ppm, uint64_t seed) {
+    t0_ = GpsTime::FromWeekSow(1590, 345600.0 + 3600.0);
+    nav_ = Constellation(t0_);
+    tr_ = FarCircle(t0_, kSeconds);
+    GnssSimOptions o;
+    o.iono_ppm = iono_ppm;
+    o.tropo_ppm = tropo_ppm;
+    auto out = SimulateGnssObservations(tr_, nav_, {kLat0, kLon0, kH0}, o, seed);
+    ASSERT_TRUE(out.ok());
+    obs_ = out.value();
+  }
+  std::vector<gnss::RtkEpochResult> Run(gnss::RtkOptions ro, gnss::RtkDirection dir = gnss::RtkDirection::kCombined) {
+    ro.dd.code_sigma_m = 0.6;  // the simulator's (Table 5.1)
+    ro.direction = dir;
+    return gnss::ProcessRtk(obs_.rover, obs_.base, nav_, obs_.r_base_e, ro);
+  }
+  GpsTime t0_;
+  gnss::NavData nav_;
+  Trajectory tr_;
+  GnssSimOutput obs_;
+};
+
+// 1 ppm of residual ionosphere (3.5 cm zenith per satellite at 35 km) and no residual
+// troposphere: the plain short-baseline model (kOff) gives no correct fix, the default
+// automatic mode (here without troposphere states, the data having none) fixes, forward,
+// from ~15 min on (the first L1 fix needs the geometry to change), and combined with the
+// backward pass a clear majority of the epochs; none of them wrong in either.
+TEST_F(LongBaseline, IonosphereOnlyFixesWithoutWrongFixes) {
+  Simulate(1.0, 0.0, 11);
+  gnss::RtkOptions off;
+  off.iono = gnss::IonoMode::kOff;
+  const Score s_off = Evaluate(Run(off), tr_);
+  EXPECT_EQ(s_off.fixed - s_off.wrong, 0) << "the short-baseline model should not fix 35 km correctly";
+  gnss::RtkOptions ro;
+  ASSERT_EQ(ro.iono, gnss::IonoMode::kAuto);  // the default
+  ro.tropo_prior_ppm = 0.0;
+  const Score f = Evaluate(Run(ro, gnss::RtkDirection::kForward), tr_);
+  EXPECT_GT(f.fixed, 0);
+  EXPECT_EQ(f.wrong, 0);
+  const Score s = Evaluate(Run(ro), tr_);
+  RecordProperty("fixed_permille", 1000 * s.fixed / s.epochs);
+  RecordProperty("rms_fixed_mm", static_cast<int>(1000 * s.rms_fixed));
+  EXPECT_GE(s.epochs, 1490);
+  EXPECT_GE(s.fixed, s.epochs / 2);
+  EXPECT_EQ(s.wrong, 0);
+  EXPECT_LT(s.rms_fixed, 0.03);
+}
+
+// The demo's atmosphere (1 ppm ionosphere, 0.2 ppm troposphere per satellite): with the
+// default troposphere states the L1 ambiguities stay float rather than fix wrongly.
+TEST_F(LongBaseline, ResidualTroposphereGivesNoWrongFix) {
+  Simulate(1.0, 0.2, 12);
+  const Score s = Evaluate(Run(gnss::RtkOptions{}), tr_);
+  RecordProperty("fixed_permille", 1000 * s.fixed / std::max(1, s.epochs));
+  EXPECT_GE(s.epochs, 1490);
+  EXPECT_EQ(s.wrong, 0);
+}
+
+}  // namespace
+}  // namespace dgpos::sim
