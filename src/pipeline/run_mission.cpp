@@ -148,6 +148,7 @@ Result<MissionResult> RunMission(const MissionConfig& m, const std::string& out_
         if (!m.base_xyz_m) throw DataError(m.path, 0, "gnss.base_xyz_m", "the base position is required for DGPS");
         gnss::RtkOptions ro;
         ro.direction = gnss::RtkDirection::kCombined;
+        ro.dd.code_sigma_m = 0.6;  // Table 5.1 receivers; weighs the code right in the 35-km iono model (docs/gnss.md §10)
         const auto sol = gnss::ProcessRtk(rover, base, nav, *m.base_xyz_m, ro, p);
         gnss = gnss::ToGnssSolution(sol);
         Ok(io::WriteRtklibPos(st("gnss.pos"), gnss, "dgpos rtk (combined forward/backward)"));
