@@ -44,7 +44,7 @@ DGPOS_COMMAND("rtk", "DD carrier-phase (RTK) positioning of a rover against a ba
   sub.add_option("--phase-sigma", o->phase_sigma, "Zenith phase sigma [m] (default 0.003)");
   sub.add_option("--exclude", o->exclude, "Satellites to exclude, e.g. G05,G12");
   sub.add_flag("--no-l2", o->no_l2, "Use L1 only");
-  sub.add_option("--iono", o->iono, "off|estimate|auto: differential ionosphere states and long-baseline ambiguity resolution (default auto: on above a 10-km baseline)");
+  sub.add_option("--iono", o->iono, "off|estimate|auto: differential ionosphere states and long-baseline ambiguity resolution (default auto: on above a 20-km baseline)");
   sub.add_option("--iono-prior", o->iono_prior, "Long baselines: SD ionosphere prior [ppm of baseline, / sin el] (default 1.5)");
   sub.add_option("--tropo-prior", o->tropo_prior, "Long baselines: SD troposphere prior [ppm, / sin el]; 0 = no troposphere states (default 0.3)");
   sub.add_option("--success-rate", o->success, "Long baselines: bootstrapped success-rate bound of a partial fix (default 0.999)");

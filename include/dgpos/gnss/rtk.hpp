@@ -21,7 +21,7 @@ enum class RtkMode { kKinematic, kStatic };
 enum class RtkDirection { kForward, kBackward, kCombined };
 /// Differential ionosphere: ignored (short baselines), estimated as one SD slant delay state
 /// per satellite (L1 metres; code +γ_f I, phase −γ_f I), or estimated when the baseline at
-/// initialisation exceeds `iono_auto_baseline_m`.
+/// any epoch exceeds `iono_auto_baseline_m` (docs/gnss.md §10).
 enum class IonoMode { kOff, kEstimate, kAuto };
 
 struct RtkOptions {
@@ -43,7 +43,7 @@ struct RtkOptions {
   /// kAuto (default): iono states from the first epoch whose baseline exceeds
   /// `iono_auto_baseline_m` (short baselines keep the plain model). docs/gnss.md §10.
   IonoMode iono = IonoMode::kAuto;
-  double iono_auto_baseline_m = 10e3;
+  double iono_auto_baseline_m = 20e3;  ///< kAuto threshold (the plain model still fixes at 15 km)
   double iono_prior_ppm = 1.5;        ///< prior SD iono sigma: ppm × baseline / sin(el)
   double iono_process_noise_m2ps = 1e-7;  ///< SD iono random walk [m²/s]
   /// Residual slant troposphere per satellite (SD state, code and phase alike) with prior
