@@ -82,6 +82,20 @@ Result<MissionConfig> MissionFromConfig(const io::Config& cfg) {
     if (v.size() != 3) cfg.Fail("gnss.lever_arm_frd_m", "expected [forward, right, down] in metres");
     m.l_ba_frd_m = Eigen::Vector3d(v[0], v[1], v[2]);
   }
+  // DGPS processing of the receivers: their noise (zenith, undifferenced) and the fixing rules.
+  m.rtk.direction = gnss::RtkDirection::kCombined;
+  m.rtk.dd.code_sigma_m = cfg.GetDouble("gnss.code_sigma_m", m.rtk.dd.code_sigma_m);
+  m.rtk.dd.phase_sigma_m = cfg.GetDouble("gnss.phase_sigma_m", m.rtk.dd.phase_sigma_m);
+  m.rtk.dd.elevation_mask_rad = cfg.GetDouble("gnss.elevation_mask_deg", m.rtk.dd.elevation_mask_rad / kDeg) * kDeg;
+  m.rtk.ratio_threshold = cfg.GetDouble("gnss.ratio_threshold", m.rtk.ratio_threshold);
+  {
+    const std::string iono = cfg.GetString("gnss.iono", "auto");
+    if (iono == "auto") m.rtk.iono = gnss::IonoMode::kAuto;
+    else if (iono == "off") m.rtk.iono = gnss::IonoMode::kOff;
+    else if (iono == "estimate") m.rtk.iono = gnss::IonoMode::kEstimate;
+    else cfg.Fail("gnss.iono", "expected auto, off or estimate");
+  }
+  if (std::string why; !m.rtk.Validate(&why)) cfg.Fail("gnss", why);
   m.camera_file = cfg.GetPath("camera");
   m.events_file = cfg.GetPath("events");
   m.image_points_file = cfg.GetPath("image_points");

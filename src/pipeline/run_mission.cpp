@@ -150,10 +150,7 @@ Result<MissionResult> RunMission(const MissionConfig& m, const std::string& out_
         nav = Take(io::ReadRinexNav(m.nav_files.front()));
         for (size_t i = 1; i < m.nav_files.size(); ++i) io::MergeNav(Take(io::ReadRinexNav(m.nav_files[i])), &nav);
         if (!m.base_xyz_m) throw DataError(m.path, 0, "gnss.base_xyz_m", "the base position is required for DGPS");
-        gnss::RtkOptions ro;
-        ro.direction = gnss::RtkDirection::kCombined;
-        ro.dd.code_sigma_m = 0.6;  // Table 5.1 receivers; weighs the code right in the 35-km iono model (docs/gnss.md §10)
-        const auto sol = gnss::ProcessRtk(rover, base, nav, *m.base_xyz_m, ro, p);
+        const auto sol = gnss::ProcessRtk(rover, base, nav, *m.base_xyz_m, m.rtk, p);
         gnss = gnss::ToGnssSolution(sol);
         Ok(io::WriteRtklibPos(st("gnss.pos"), gnss, "dgpos rtk (combined forward/backward)"));
         rep.rtk = sol;
@@ -179,8 +176,10 @@ Result<MissionResult> RunMission(const MissionConfig& m, const std::string& out_
         // solution above stays the GNSS reference of the report.
         if (!m.HasRinex())
           throw DataError(m.path, 0, "processing.integration", "tc needs gnss.rover, gnss.base and gnss.nav");
-        integ = Take(fusion::IntegrateTightlyCoupled(*imu_used, rover, base, nav, *m.base_xyz_m, m.fusion,
-                                                     fusion::TightOptions{}, p));
+        fusion::TightOptions tco;
+        tco.rtk = m.rtk;  // the mission's receiver noise, mask and fixing rules
+        tco.rtk.direction = gnss::RtkDirection::kForward;
+        integ = Take(fusion::IntegrateTightlyCoupled(*imu_used, rover, base, nav, *m.base_xyz_m, m.fusion, tco, p));
         size_t fixed = 0;
         for (const fusion::TcEpochInfo& e : integ.tc_epochs) fixed += e.fixed ? 1 : 0;
         r.figures["tc_fixed_percent"] =

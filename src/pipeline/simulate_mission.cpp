@@ -145,7 +145,11 @@ Result<SimulatedMissionSummary> SimulateMission(const sim::Scenario& s, const Si
       << YAML::BeginSeq << nav_name << YAML::EndSeq << YAML::Key << "base_xyz_m" << YAML::Value << YAML::Flow
       << YAML::BeginSeq << r_base_e.x() << r_base_e.y() << r_base_e.z() << YAML::EndSeq << YAML::Key
       << "lever_arm_frd_m" << YAML::Value << YAML::Flow << YAML::BeginSeq << l_frd.x() << l_frd.y() << l_frd.z()
-      << YAML::EndSeq << YAML::EndMap;
+      << YAML::EndSeq
+      // The simulated receivers' noise and mask, so the DGPS weights them as simulated.
+      << YAML::Key << "code_sigma_m" << YAML::Value << opt.gnss_code_sigma_m << YAML::Key << "phase_sigma_m"
+      << YAML::Value << opt.gnss_phase_sigma_m << YAML::Key << "elevation_mask_deg" << YAML::Value
+      << s.gnss.elevation_mask / kDeg << YAML::EndMap;
   }
   if (opt.block) {
     y << YAML::Key << "camera" << YAML::Value << "camera.yaml";

@@ -12,6 +12,7 @@
 #include "dgpos/core/error.hpp"
 #include "dgpos/core/time.hpp"
 #include "dgpos/fusion/options.hpp"
+#include "dgpos/gnss/rtk.hpp"
 #include "dgpos/io/config.hpp"
 
 namespace dgpos::pipeline {
@@ -43,6 +44,10 @@ struct MissionConfig {
   std::optional<std::pair<double, double>> static_window_sow;
   std::string crs;                  ///< "" = Transverse Mercator centred on the mission
   fusion::Options fusion;           ///< filter options (sensor spec from imu_grade unless given)
+  /// DGPS processing of gnss.rover/base (gnss stage, combined forward/backward) and the DD model
+  /// of tight coupling: gnss.code_sigma_m, phase_sigma_m, elevation_mask_deg, ratio_threshold,
+  /// iono (auto|off|estimate); defaults of gnss::RtkOptions.
+  gnss::RtkOptions rtk;
 
   /// Where each key came from, for error messages.
   std::string path;
