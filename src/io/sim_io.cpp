@@ -182,6 +182,12 @@ Result<sim::Scenario> ScenarioFromConfig(const Config& cfg, const std::string& g
         if (x != static_cast<int>(x)) cfg.Fail("strips.order", "line numbers must be integers");
         p.strip_order.push_back(static_cast<int>(x));
       }
+      // Long missions (scale tests): fly the whole pattern `repeat` times. The resolved
+      // scenario lists the expanded order, so it reproduces the flight without this key.
+      const int repeat = r.I("strips.repeat", 1);
+      if (repeat < 1 || repeat > 1000) cfg.Fail("strips.repeat", "must be 1 ... 1000");
+      const std::vector<int> once = p.strip_order;
+      for (int k = 1; k < repeat; ++k) p.strip_order.insert(p.strip_order.end(), once.begin(), once.end());
     }
     p.run_in_m = r.D("strips.run_in_m", p.run_in_m);
     p.descent_rate_mps = r.D("descent.rate_mps", p.descent_rate_mps);

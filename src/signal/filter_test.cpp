@@ -226,5 +226,61 @@ TEST(Kasdin, FilterRecursionAndSpectralSlope) {
   EXPECT_NEAR((n * sxy - sx * sy) / (n * sxx - sx * sx), -1.0, 0.1);
 }
 
+TEST(Kasdin, FilterClosedFormsForIntegerGamma) {
+  const auto diff = KasdinFilter(5, -2.0), white = KasdinFilter(5, 0.0);
+  EXPECT_DOUBLE_EQ(diff[0], 1.0);  // gamma = -2: first difference
+  EXPECT_DOUBLE_EQ(diff[1], -1.0);
+  for (size_t k = 2; k < 5; ++k) EXPECT_EQ(diff[k], 0.0);
+  EXPECT_DOUBLE_EQ(white[0], 1.0);  // gamma = 0: identity
+  for (size_t k = 1; k < 5; ++k) EXPECT_EQ(white[k], 0.0);
+}
+
+TEST(Kasdin, ColouringGivenWhiteNoiseIsTheTruncatedConvolution) {
+  // Brute-force oracle: x_n = sum_{k<=n} h_k w_{n-k} with h from the recursion, for a
+  // non-integer gamma (FFT path, 300 taps) and gamma = -2 (exact first difference).
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> nd;
+  std::vector<double> w(300);
+  for (double& v : w) v = nd(rng);
+  for (double gamma : {0.5, 1.5, -1.0}) {
+    const auto h = KasdinFilter(w.size(), gamma);
+    const auto x = KasdinNoise(w, gamma);
+    ASSERT_EQ(x.size(), w.size());
+    for (size_t i = 0; i < w.size(); ++i) {
+      double s = 0.0, sa = 0.0;
+      for (size_t k = 0; k <= i; ++k) s += h[k] * w[i - k], sa += std::abs(h[k] * w[i - k]);
+      EXPECT_NEAR(x[i], s, 1e-13 * sa + 1e-300) << "gamma " << gamma << " i " << i;
+    }
+  }
+  const auto d = KasdinNoise(w, -2.0);
+  EXPECT_EQ(d[0], w[0]);
+  for (size_t i = 1; i < w.size(); ++i) EXPECT_EQ(d[i], w[i] - w[i - 1]);
+  EXPECT_EQ(KasdinNoise(w, 0.0), w);
+  EXPECT_TRUE(KasdinNoise(std::vector<double>{}, 1.0).empty());
+  // The seeded generator is this colouring of its own N(0, q) draws.
+  std::mt19937_64 rng2(99);
+  std::normal_distribution<double> nd2(0.0, std::sqrt(2.5));
+  std::vector<double> w2(500);
+  for (double& v : w2) v = nd2(rng2);
+  EXPECT_EQ(KasdinNoise(500, 0.7, 2.5, 99), KasdinNoise(w2, 0.7));
+}
+
+TEST(Kasdin, SpectralSlopeForSeveralGammas) {
+  // The exact PSD is Q |2 sin(pi f)|^{-gamma}; over f in [0.002, 0.05] its log-log slope is
+  // -gamma to within 0.4 % (sin x ~ x); Welch scatter over 2^18 samples stays well inside 0.05.
+  for (double gamma : {0.5, 1.5, -2.0}) {
+    const auto x = KasdinNoise(1 << 18, gamma, 1.0, 11);
+    const Spectrum s = WelchPsd(x, 1.0, 4096);
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int n = 0;
+    for (size_t k = 0; k < s.f_hz.size(); ++k) {
+      if (s.f_hz[k] < 0.002 || s.f_hz[k] > 0.05) continue;
+      const double a = std::log(s.f_hz[k]), b = std::log(s.value[k]);
+      sx += a, sy += b, sxx += a * a, sxy += a * b, ++n;
+    }
+    EXPECT_NEAR((n * sxy - sx * sy) / (n * sxx - sx * sx), -gamma, 0.05) << "gamma " << gamma;
+  }
+}
+
 }  // namespace
 }  // namespace dgpos::signal

@@ -20,7 +20,18 @@ std::vector<double> KasdinNoise(size_t n, double gamma, double q, uint64_t seed)
   std::normal_distribution<double> nd(0.0, std::sqrt(q));
   std::vector<double> w(n);
   for (double& v : w) v = nd(rng);
-  std::vector<double> y = Convolve(w, KasdinFilter(n, gamma));
+  return KasdinNoise(w, gamma);
+}
+
+std::vector<double> KasdinNoise(const std::vector<double>& w, double gamma) {
+  const size_t n = w.size();
+  if (n == 0) return {};
+  std::vector<double> h = KasdinFilter(n, gamma);
+  // For integer gamma <= 0 the recursion reaches an exact zero and stays there: drop the tail.
+  size_t taps = n;
+  while (taps > 1 && h[taps - 1] == 0.0) --taps;
+  h.resize(taps);
+  std::vector<double> y = Convolve(w, h);
   y.resize(n);
   return y;
 }

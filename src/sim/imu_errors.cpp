@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "dgpos/core/units.hpp"
-#include "dgpos/sim/kasdin.hpp"
+#include "dgpos/signal/kasdin.hpp"
 
 namespace dgpos::sim {
 
@@ -203,7 +203,7 @@ void ApplyTriad(const TriadErrors& e, std::vector<Eigen::Vector3d>* incr, const 
     NormalRng rng(StreamSeed(seed, pl_stream * 10 + static_cast<uint64_t>(a)));
     std::vector<double> w(n);
     for (auto& v : w) v = rng() * e.powerlaw_sigma[a];
-    const std::vector<double> x = KasdinNoise(e.powerlaw_gamma[a], w);
+    const std::vector<double> x = signal::KasdinNoise(w, e.powerlaw_gamma[a]);
     for (size_t i = 0; i < n; ++i) (*incr)[i][a] += x[i];
   }
 }

@@ -3,12 +3,9 @@
 
 #include <gtest/gtest.h>
 
-#include <fftw3.h>
-
 #include <cmath>
 
 #include "dgpos/core/units.hpp"
-#include "dgpos/sim/kasdin.hpp"
 
 namespace dgpos::sim {
 namespace {
@@ -116,57 +113,29 @@ TEST(ImuErrors, NoVibrationOutsideTheWindows) {
   EXPECT_GE(mx, peak * std::sqrt(0.5) * (1 - 1e-12));
 }
 
-TEST(Kasdin, FilterCoefficientsClosedForms) {
-  const auto rw = KasdinFilter(2.0, 5), diff = KasdinFilter(-2.0, 5), half = KasdinFilter(1.0, 3);
-  for (double h : rw) EXPECT_DOUBLE_EQ(h, 1.0);  // α = 2: random walk
-  EXPECT_DOUBLE_EQ(diff[0], 1.0);                // α = -2: first difference
-  EXPECT_DOUBLE_EQ(diff[1], -1.0);
-  EXPECT_DOUBLE_EQ(diff[2], 0.0);
-  EXPECT_DOUBLE_EQ(half[1], 0.5);                // α = 1: (k - 1 + 1/2)/k
-  EXPECT_DOUBLE_EQ(half[2], 0.5 * 1.5 / 2.0);
-}
-
-/// Slope of the log PSD vs log f between f_lo and f_hi (fraction of the sampling rate),
-/// averaged periodograms of 4096-sample Hann-windowed segments.
-double PsdSlope(const std::vector<double>& x, double f_lo, double f_hi) {
-  const int L = 4096;
-  std::vector<double> psd(L / 2 + 1, 0.0);
-  double* in = fftw_alloc_real(L);
-  fftw_complex* out = fftw_alloc_complex(L / 2 + 1);
-  fftw_plan p = fftw_plan_dft_r2c_1d(L, in, out, FFTW_ESTIMATE);
-  int segs = 0;
-  for (size_t s = 0; s + L <= x.size(); s += L / 2, ++segs) {
-    for (int i = 0; i < L; ++i) in[i] = x[s + i] * std::pow(std::sin(kPi * (i + 0.5) / L), 2);
-    fftw_execute(p);
-    for (int k = 0; k <= L / 2; ++k) psd[k] += out[k][0] * out[k][0] + out[k][1] * out[k][1];
+TEST(ImuErrors, PowerLawTermIsDifferencedWhiteNoiseForGammaMinusTwo) {
+  // γ = -2 (the thesis' gyro value) makes the Kasdin filter the first difference, so each
+  // increment is σ (w_n - w_{n-1}) with w unit white noise: variance 2σ², lag-1 autocorrelation
+  // -1/2, lag 2 zero. Standard errors for n = 38 400 samples: variance ratio ±0.8 %, correlations
+  // ±0.005; the bounds are 5 of those.
+  ImuErrorModel m;
+  m.gyro.powerlaw_sigma = Eigen::Vector3d(0, 2.0, 0) * kArcsec;
+  const ImuSeries out = ApplyImuErrors(Zeros(64.0, 600.0), m, 5);
+  std::vector<double> y;
+  for (const auto& s : out.samples) {
+    EXPECT_EQ(s.dtheta_b.x(), 0.0);
+    y.push_back(s.dtheta_b.y());
   }
-  fftw_destroy_plan(p);
-  fftw_free(in);
-  fftw_free(out);
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  int n = 0;
-  for (int k = 1; k <= L / 2; ++k) {
-    const double f = static_cast<double>(k) / L;
-    if (f < f_lo || f > f_hi) continue;
-    const double lx = std::log(f), ly = std::log(psd[k] / segs);
-    sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly, ++n;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
-
-TEST(Kasdin, PowerSpectrumSlopeIsMinusAlpha) {
-  NormalRng rng(11);
-  std::vector<double> w(1 << 18);
-  for (auto& v : w) v = rng();
-  // The exact PSD is |2 sin(π f)|^{-α}; over f in [0.002, 0.05] its log-log slope is -α
-  // to within 0.4 % (sin x ≈ x), so the estimate is checked to ±0.05 (periodogram scatter).
-  for (double alpha : {0.5, 1.0, 1.5}) {
-    const std::vector<double> x = KasdinNoise(alpha, w);
-    EXPECT_NEAR(PsdSlope(x, 0.002, 0.05), -alpha, 0.05) << "alpha " << alpha;
-  }
-  const std::vector<double> x = KasdinNoise(-2.0, w);  // differenced white noise (thesis γ = -2)
-  EXPECT_DOUBLE_EQ(x[10], w[10] - w[9]);
-  EXPECT_NEAR(PsdSlope(x, 0.002, 0.05), 2.0, 0.05);
+  const double sigma = 2.0 * kArcsec;
+  const auto lag = [&](size_t k) {
+    double s = 0.0;
+    for (size_t i = k + 1; i < y.size(); ++i) s += y[i] * y[i - k];  // skip sample 0 (w_{-1} = 0)
+    return s / static_cast<double>(y.size() - k - 1);
+  };
+  const double v = lag(0);
+  EXPECT_NEAR(v / (2.0 * sigma * sigma), 1.0, 0.04);
+  EXPECT_NEAR(lag(1) / v, -0.5, 0.025);
+  EXPECT_NEAR(lag(2) / v, 0.0, 0.025);
 }
 
 }  // namespace
