@@ -82,9 +82,53 @@ class Staging {
   std::string out_, dir_;
 };
 
+/// The folders that creating `dir` would make, deepest first (none when it exists). Existence
+/// is tested without following symlinks, so a dangling link is never taken for ours.
+std::vector<fs::path> MissingFolders(const std::string& dir) {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  fs::path p = fs::absolute(dir, ec).lexically_normal();
+  if (ec) return out;
+  if (p.filename().empty()) p = p.parent_path();  // trailing '/'
+  while (!p.empty() && !fs::exists(fs::symlink_status(p, ec)) && p != p.parent_path()) {
+    out.push_back(p);
+    p = p.parent_path();
+  }
+  return out;
+}
+
+/// Removes the folders a failed run created, deepest first, each only when empty: files
+/// that someone else put there meanwhile are never deleted.
+class CreatedFolders {
+ public:
+  explicit CreatedFolders(const std::string& dir) : dirs_(MissingFolders(dir)) {}
+  ~CreatedFolders() {
+    if (keep_) return;
+    std::error_code ec;
+    for (const fs::path& d : dirs_)
+      if (fs::is_directory(fs::symlink_status(d, ec)) && fs::is_empty(d, ec)) fs::remove(d, ec);
+  }
+  void Keep() { keep_ = true; }
+
+ private:
+  std::vector<fs::path> dirs_;
+  bool keep_ = false;
+};
+
+Result<MissionResult> RunStages(const MissionConfig& m, const std::string& out_dir, const RunOptions& opt);
+
 }  // namespace
 
 Result<MissionResult> RunMission(const MissionConfig& m, const std::string& out_dir, const RunOptions& opt) {
+  CreatedFolders created(out_dir);  // a failed run leaves no folder it made
+  Result<MissionResult> r = RunStages(m, out_dir, opt);
+  if (r) created.Keep();
+  return r;
+}
+
+namespace {
+
+Result<MissionResult> RunStages(const MissionConfig& m, const std::string& out_dir, const RunOptions& opt) {
   try {
     std::string why;
     if (!m.Validate(&why)) return Error{m.path, 0, "", why};
@@ -404,5 +448,7 @@ Result<MissionResult> RunMission(const MissionConfig& m, const std::string& out_
     return Error{e.path1().string(), 0, "", e.code().message()};
   }
 }
+
+}  // namespace
 
 }  // namespace dgpos::pipeline

@@ -58,18 +58,32 @@ printf '%s\n%s\n' "$tmp/demo/mission/mission.yaml" "$tmp/alps/mission.yaml" > "$
 "$DGPOS" batch "$tmp/list.txt" --out "$tmp/batch" -j 2 > "$tmp/batch.txt" 2>&1 && ok || { bad "batch"; cat "$tmp/batch.txt"; }
 [ -s "$tmp/batch/mission/summary.json" ] && [ -s "$tmp/batch/alps/summary.json" ] && ok || bad "batch outputs"
 
-# 4. Bad mission input: exit 2, FILE:LINE, nothing written under the output folder.
+# 4. Bad mission input: exit 2, FILE:LINE, nothing written under the output folder; a folder
+# the run created is removed again, one that existed before is kept as it was.
 printf 'imu:\n  file: [unclosed\n' > "$tmp/bad.yaml"
 "$DGPOS" run "$tmp/bad.yaml" --out "$tmp/bad-out" 2> "$tmp/err"; rc=$?
 [ $rc -eq 2 ] && grep -q "bad.yaml:" "$tmp/err" && ok || { bad "unreadable YAML rc=$rc"; cat "$tmp/err"; }
 sed 's/^  file: imu.txt/  file: imu_missing.txt/' "$tmp/alps/mission.yaml" > "$tmp/alps/missing.yaml"
 "$DGPOS" run "$tmp/alps/missing.yaml" --out "$tmp/miss-out" 2> "$tmp/err"; rc=$?
 [ $rc -eq 2 ] && grep -q "imu_missing.txt" "$tmp/err" && ok || { bad "missing IMU rc=$rc"; cat "$tmp/err"; }
-[ -z "$(ls -A "$tmp/miss-out" 2>/dev/null)" ] && ok || bad "partial output left after a failed run"
+[ ! -e "$tmp/miss-out" ] && ok || bad "failed run left its new output folder behind: $(ls -A "$tmp/miss-out")"
+# A folder that did not exist, two levels deep: both levels go again.
+"$DGPOS" run "$tmp/alps/missing.yaml" --out "$tmp/new1/new2/" 2> /dev/null; rc=$?
+[ $rc -eq 2 ] && [ ! -e "$tmp/new1" ] && ok || bad "failed run left new parent folders rc=$rc"
+# A folder that existed (with a user file) stays, with the file, and gains nothing.
+mkdir -p "$tmp/user-out" && echo keep > "$tmp/user-out/notes.txt"
+"$DGPOS" run "$tmp/alps/missing.yaml" --out "$tmp/user-out" 2> /dev/null; rc=$?
+[ $rc -eq 2 ] && [ "$(ls -A "$tmp/user-out")" = notes.txt ] && [ "$(cat "$tmp/user-out/notes.txt")" = keep ] && ok ||
+  bad "failed run into an existing folder changed it rc=$rc: $(ls -A "$tmp/user-out")"
+# An existing empty folder stays too.
+mkdir -p "$tmp/empty-out"
+"$DGPOS" run "$tmp/alps/missing.yaml" --out "$tmp/empty-out" 2> /dev/null
+[ -d "$tmp/empty-out" ] && [ -z "$(ls -A "$tmp/empty-out")" ] && ok || bad "failed run removed or filled an existing empty folder"
 head -c 2000000 "$tmp/alps/imu.txt" | head -c -7 > "$tmp/alps/imu_cut.txt"
 sed 's/^  file: imu.txt/  file: imu_cut.txt/' "$tmp/alps/mission.yaml" > "$tmp/alps/cut.yaml"
 "$DGPOS" run "$tmp/alps/cut.yaml" --out "$tmp/cut-out" 2> "$tmp/err"; rc=$?
 [ $rc -eq 2 ] && grep -qE "imu_cut.txt:[0-9]+:" "$tmp/err" && ok || { bad "truncated IMU rc=$rc"; cat "$tmp/err"; }
+[ ! -e "$tmp/cut-out" ] && ok || bad "failed run (bad IMU data) left its output folder"
 printf 'mission: {name: x}\nimu: {file: imu.txt}\nunknown_key: 1\n' > "$tmp/alps/unk.yaml"
 "$DGPOS" run "$tmp/alps/unk.yaml" --out "$tmp/unk-out" 2> "$tmp/err"; rc=$?
 [ $rc -eq 2 ] && grep -q "unk.yaml:3" "$tmp/err" && ok || { bad "unknown key rc=$rc"; cat "$tmp/err"; }

@@ -47,7 +47,8 @@ struct MissionResult {
 };
 
 /// Process `m` into `out_dir` (created). Errors name the file and line of the bad input;
-/// on error nothing is left in out_dir that was not there before.
+/// on error nothing is left in out_dir that was not there before, and the folders the run
+/// created (out_dir and any missing parents) are removed again when still empty.
 Result<MissionResult> RunMission(const MissionConfig& m, const std::string& out_dir, const RunOptions& opt = {});
 
 }  // namespace dgpos::pipeline
