@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "imu_options.hpp"
 #include "dgpos/core/units.hpp"
 #include "dgpos/io/atomic_file.hpp"
 #include "dgpos/io/imu_io.hpp"
@@ -13,7 +14,7 @@
 
 namespace {
 struct Opts {
-  std::string imu, format = "kfgins", window, pos, out;
+  std::string imu, format = "kfgins", imu_csv, window, pos, out;
   int gps_week = 0;
   double gyro_bias_sd_deg_h = 0.01, accel_bias_sd_ug = 50.0, max_heading_sd_deg = 1.0;
   bool no_fine = false;
@@ -51,7 +52,8 @@ DGPOS_COMMAND("align", "Static alignment (levelling, gyrocompassing, ZUPT Kalman
               [](CLI::App& sub) {
   auto o = std::make_shared<Opts>();
   sub.add_option("--imu", o->imu, "IMU file")->required();
-  sub.add_option("--imu-format", o->format, "kfgins|binary (default kfgins)");
+  sub.add_option("--imu-format", o->format, std::string(dgpos::cli::kImuFormatHelp) + "; default kfgins");
+  sub.add_option("--imu-csv", o->imu_csv, dgpos::cli::kImuCsvHelp);
   sub.add_option("--static", o->window, "Static window T0,T1 [GPS seconds of week]")->required();
   sub.add_option("--gps-week", o->gps_week, "GPS week of the IMU tags (kfgins files carry only sow)");
   sub.add_option("--pos", o->pos, "Site LAT,LON,H [deg, deg, m] (default: latitude estimated from the gyros)");
@@ -69,6 +71,7 @@ DGPOS_COMMAND("align", "Static alignment (levelling, gyrocompassing, ZUPT Kalman
     if (!o->pos.empty() && !ParseList(o->pos, 3, &pos))
       return cli::UsageError("align", "--pos needs LAT,LON,H (deg, deg, m)");
     io::ImuReadOptions ro;
+    if (auto why = cli::ApplyImuFormat(o->format, o->imu_csv, &ro); !why.empty()) return cli::UsageError("align", why);
     ro.gps_week = o->gps_week;
     auto imu_r = io::ReadImu(o->imu, o->format, ro);
     if (!imu_r) throw DataError(imu_r.error());

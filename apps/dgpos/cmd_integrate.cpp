@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "command.hpp"
+#include "imu_options.hpp"
 #include "dgpos/core/units.hpp"
 #include "dgpos/fusion/integrate.hpp"
 #include "dgpos/io/config.hpp"
@@ -17,7 +18,7 @@
 
 namespace {
 struct Opts {
-  std::string config, imu, imu_format, gnss, gnss_format, rover, base, nav, mode, out, forward_out, log;
+  std::string config, imu, imu_format, imu_csv, gnss, gnss_format, rover, base, nav, mode, out, forward_out, log;
   std::vector<std::string> sets;
   bool smooth = false, no_smooth = false, adaptive = false;
 };
@@ -27,7 +28,8 @@ DGPOS_COMMAND("integrate", "INS/GNSS Kalman filter (loosely coupled) with RTS sm
   auto o = std::make_shared<Opts>();
   sub.add_option("--config", o->config, "YAML config (configs/drive-0708.yaml is an example)");
   sub.add_option("--imu", o->imu, "IMU file (overrides imu.file)");
-  sub.add_option("--imu-format", o->imu_format, "kfgins|binary (overrides imu.format)");
+  sub.add_option("--imu-format", o->imu_format, std::string(dgpos::cli::kImuFormatHelp) + " (overrides imu.format)");
+  sub.add_option("--imu-csv", o->imu_csv, std::string(dgpos::cli::kImuCsvHelp) + " (overrides imu.csv)");
   sub.add_option("--gnss", o->gnss, "GNSS solution file (overrides gnss.file)");
   sub.add_option("--gnss-format", o->gnss_format, "kfgins|rtklib (overrides gnss.format)");
   sub.add_option("--rover", o->rover, "rover RINEX observations (tight coupling)");
@@ -76,6 +78,8 @@ DGPOS_COMMAND("integrate", "INS/GNSS Kalman filter (loosely coupled) with RTS sm
     if (!ic.options.Validate(&why)) return cli::UsageError("integrate", why);
 
     io::ImuReadOptions ro;
+    ro.csv = ic.imu_csv;
+    if (auto why = cli::ApplyImuFormat(ic.imu_format, o->imu_csv, &ro); !why.empty()) return cli::UsageError("integrate", why);
     ro.gps_week = ic.gps_week;
     auto imu = io::ReadImu(ic.imu_file, ic.imu_format, ro);
     if (!imu) throw DataError(imu.error());

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "command.hpp"
+#include "imu_options.hpp"
 #include "dgpos/core/rotation.hpp"
 #include "dgpos/core/units.hpp"
 #include "dgpos/io/imu_io.hpp"
@@ -14,7 +15,7 @@
 
 namespace {
 struct Opts {
-  std::string imu, format = "kfgins", init, init_from, out;
+  std::string imu, format = "kfgins", imu_csv, init, init_from, out;
   int gps_week = -1;
   double aid_height = 0.0;
   bool aid = false;
@@ -25,7 +26,8 @@ struct Opts {
 DGPOS_COMMAND("mechanize", "Free-inertial strapdown mechanization of an IMU file (docs/ins.md)", [](CLI::App& sub) {
   auto o = std::make_shared<Opts>();
   sub.add_option("--imu", o->imu, "IMU file")->required();
-  sub.add_option("--imu-format", o->format, "kfgins|binary (default kfgins)");
+  sub.add_option("--imu-format", o->format, std::string(dgpos::cli::kImuFormatHelp) + "; default kfgins");
+  sub.add_option("--imu-csv", o->imu_csv, dgpos::cli::kImuCsvHelp);
   auto* init = sub.add_option("--init", o->init, "Initial LAT,LON,H,ROLL,PITCH,HEADING (deg, m), at rest");
   auto* from = sub.add_option("--init-from", o->init_from, "Initial state interpolated from a trajectory CSV");
   init->excludes(from);
@@ -60,9 +62,10 @@ DGPOS_COMMAND("mechanize", "Free-inertial strapdown mechanization of an IMU file
       s0.h = v[2];
       s0.C_l_b = C_l_b_FromRollPitchHeading({v[3] * kDeg, v[4] * kDeg, v[5] * kDeg});
     }
-    if (o->format == "kfgins" && o->gps_week < 0)
-      return cli::UsageError("mechanize", "--gps-week is needed for kfgins files with --init");
     io::ImuReadOptions ro;
+    if (auto why = cli::ApplyImuFormat(o->format, o->imu_csv, &ro); !why.empty()) return cli::UsageError("mechanize", why);
+    if (o->format != "binary" && ro.csv.time_kind == "sow" && o->gps_week < 0)
+      return cli::UsageError("mechanize", "--gps-week is needed for files tagged in seconds of week with --init");
     ro.gps_week = o->gps_week < 0 ? 0 : o->gps_week;
     auto imu_r = io::ReadImu(o->imu, o->format, ro);
     if (!imu_r) throw DataError(imu_r.error());

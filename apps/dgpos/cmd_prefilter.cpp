@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "command.hpp"
+#include "imu_options.hpp"
 #include "dgpos/io/config.hpp"
 #include "dgpos/io/imu_io.hpp"
 #include "dgpos/io/series_io.hpp"
@@ -13,7 +14,7 @@
 
 namespace {
 struct Opts {
-  std::string imu, format = "kfgins", config, out, report;
+  std::string imu, format = "kfgins", imu_csv, config, out, report;
   std::vector<std::string> set;
   std::string method;
   int week = 0;
@@ -36,7 +37,9 @@ DGPOS_COMMAND("prefilter", "Band-limit and de-noise raw IMU data (dither, FIR/II
               [](CLI::App& sub) {
   auto o = std::make_shared<Opts>();
   sub.add_option("--imu", o->imu, "Input IMU file")->required();
-  sub.add_option("--imu-format", o->format, "kfgins|binary (default kfgins); the output has the same format");
+  sub.add_option("--imu-format", o->format,
+                 std::string(dgpos::cli::kImuFormatHelp) + "; default kfgins. The output has the same format (kfgins for csv)");
+  sub.add_option("--imu-csv", o->imu_csv, dgpos::cli::kImuCsvHelp);
   sub.add_option("--config", o->config, "YAML config with a 'prefilter:' section (configs/prefilter.yaml)")->required();
   sub.add_option("--set", o->set, "Override a config key, e.g. prefilter.method=remez (repeatable)");
   sub.add_option("--method", o->method, "Shortcut for --set prefilter.method=M");
@@ -47,8 +50,8 @@ DGPOS_COMMAND("prefilter", "Band-limit and de-noise raw IMU data (dither, FIR/II
                  "REPORT.noise_<ch>.csv (t_s,gamma,sigma2,sigma_w2 per window) ");
   return dgpos::cli::Runner([o]() {
     using namespace dgpos;
-    if (o->format != "kfgins" && o->format != "binary")
-      return cli::UsageError("prefilter", "--imu-format must be kfgins|binary");
+    io::ImuReadOptions ro;
+    if (auto why = cli::ApplyImuFormat(o->format, o->imu_csv, &ro); !why.empty()) return cli::UsageError("prefilter", why);
     auto cfg = io::Config::Load(o->config);
     if (!cfg) throw DataError(cfg.error());
     io::Config c = cfg.value();
@@ -59,7 +62,6 @@ DGPOS_COMMAND("prefilter", "Band-limit and de-noise raw IMU data (dither, FIR/II
       if (!m) throw DataError(m.error());
     }
     const pipeline::PrefilterOptions opt = pipeline::PrefilterOptions::FromConfig(c);
-    io::ImuReadOptions ro;
     ro.gps_week = o->week;
     auto imu = io::ReadImu(o->imu, o->format, ro);
     if (!imu) throw DataError(imu.error());

@@ -24,6 +24,8 @@ IntegrateConfig ReadIntegrateConfig(const Config& c) {
   r.gps_week = c.GetInt("gps_week", 0);
   r.imu_file = c.GetPath("imu.file");
   r.imu_format = c.GetString("imu.format", r.imu_format);
+  if (!IsImuFormat(r.imu_format)) c.Fail("imu.format", "unknown IMU format '" + r.imu_format + "' (kfgins, binary, csv)");
+  r.imu_csv = ImuCsvFormatFromConfig(c, "imu.csv");
   r.gnss_file = c.GetPath("gnss.file");
   r.gnss_format = c.GetString("gnss.format", r.gnss_format);
   r.out_file = c.GetPath("output.file");

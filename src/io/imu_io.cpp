@@ -5,7 +5,9 @@
 #include <cstring>
 
 #include "dgpos/core/rotation.hpp"
+#include "dgpos/core/units.hpp"
 #include "dgpos/io/atomic_file.hpp"
+#include "dgpos/io/config.hpp"
 #include "dgpos/io/text.hpp"
 
 namespace dgpos::io {
@@ -132,6 +134,13 @@ Result<Eigen::Matrix3d> AxisMapping(const std::string& letters) {
   return C;
 }
 
+bool ImuCsvFormat::UsesNames() const {
+  if (!time_name.empty()) return true;
+  for (int k = 0; k < 3; ++k)
+    if (!gyro_names[k].empty() || !accel_names[k].empty()) return true;
+  return false;
+}
+
 bool ImuCsvFormat::Validate(std::string* why) const {
   auto fail = [&](const std::string& m) { if (why) *why = m; return false; };
   if (delimiter != ',' && delimiter != ';' && delimiter != ' ' && delimiter != '\t')
@@ -145,15 +154,62 @@ bool ImuCsvFormat::Validate(std::string* why) const {
   if (!(gyro_scale != 0 && std::isfinite(gyro_scale))) return fail("gyro_scale must be finite and non-zero");
   if (!(accel_scale != 0 && std::isfinite(accel_scale))) return fail("accel_scale must be finite and non-zero");
   if (!AxisMapping(axes)) return fail(AxisMapping(axes).error().what);
+  if (UsesNames() && header_lines < 1) return fail("columns given by name need header_lines >= 1 (the names are in the last header line)");
   return true;
 }
 
-Result<ImuSeries> ReadImuCsv(const std::string& path, const ImuCsvFormat& fmt, const ImuReadOptions& opt) {
+namespace {
+
+// Field text without surrounding blanks and double quotes (header cells).
+std::string_view Unquote(std::string_view f) {
+  f = Trim(f);
+  if (f.size() >= 2 && f.front() == '"' && f.back() == '"') f = Trim(f.substr(1, f.size() - 2));
+  return f;
+}
+
+void SplitCsvLine(std::string_view line, const ImuCsvFormat& fmt, std::vector<std::string_view>* f) {
+  if (fmt.delimiter == ' ' || fmt.delimiter == '\t') SplitFields(line, f, " \t");
+  else SplitExact(line, fmt.delimiter, f);
+}
+
+// Replace the named columns of `fmt` by their numbers in the header line `header_lines`.
+Result<bool> ResolveColumnNames(const std::string& path, const std::string& text, ImuCsvFormat* fmt) {
+  LineCursor cur(text);
+  std::string_view line;
+  while (cur.line_number() < fmt->header_lines && cur.Next(&line)) {}
+  if (cur.line_number() < fmt->header_lines)
+    return Error{path, cur.line_number(), "header", "file ends before header line " + std::to_string(fmt->header_lines)};
+  std::vector<std::string_view> f;
+  SplitCsvLine(line, *fmt, &f);
+  std::string have;
+  for (std::string_view x : f) have += (have.empty() ? "" : ", ") + std::string(Unquote(x));
+  auto find = [&](const std::string& name, const std::string& field, int* col) -> Result<bool> {
+    if (name.empty()) return true;
+    for (size_t i = 0; i < f.size(); ++i)
+      if (Unquote(f[i]) == name) { *col = static_cast<int>(i); return true; }
+    return Error{path, fmt->header_lines, field, "no column named '" + name + "' in the header (it has: " + have + ")"};
+  };
+  auto r = find(fmt->time_name, "time", &fmt->time_col);
+  for (int k = 0; k < 3 && r; ++k) {
+    r = find(fmt->gyro_names[k], std::string("gyro ") + "xyz"[k], &fmt->gyro_cols[k]);
+    if (r) r = find(fmt->accel_names[k], std::string("accel ") + "xyz"[k], &fmt->accel_cols[k]);
+  }
+  return r;
+}
+
+}  // namespace
+
+Result<ImuSeries> ReadImuCsv(const std::string& path, const ImuCsvFormat& fmt_in, const ImuReadOptions& opt) {
   std::string why;
-  if (!fmt.Validate(&why)) return Error{path, 0, "format", why};
-  const Eigen::Matrix3d C_b_file = AxisMapping(fmt.axes).value();
+  if (!fmt_in.Validate(&why)) return Error{path, 0, "format", why};
+  const Eigen::Matrix3d C_b_file = AxisMapping(fmt_in.axes).value();
   auto text = ReadWholeFile(path);
   if (!text) return text.error();
+  ImuCsvFormat fmt = fmt_in;
+  if (fmt.UsesNames()) {
+    auto r = ResolveColumnNames(path, text.value(), &fmt);
+    if (!r) return r.error();
+  }
   int max_col = fmt.time_col;
   for (int c : fmt.gyro_cols) max_col = std::max(max_col, c);
   for (int c : fmt.accel_cols) max_col = std::max(max_col, c);
@@ -163,10 +219,9 @@ Result<ImuSeries> ReadImuCsv(const std::string& path, const ImuCsvFormat& fmt, c
   WeekTracker wk{opt.gps_week};
   struct Raw { GpsTime t; Eigen::Vector3d g, a; int line; };
   std::vector<Raw> raw;
-  const std::string delims = fmt.delimiter == ' ' || fmt.delimiter == '\t' ? std::string(" \t") : std::string(1, fmt.delimiter);
   while (cur.Next(&line)) {
     if (cur.line_number() <= fmt.header_lines || IsBlank(line) || Trim(line).front() == '#') continue;
-    if (delims.size() == 1) SplitExact(line, fmt.delimiter, &f); else SplitFields(line, &f, delims);
+    SplitCsvLine(line, fmt, &f);
     if (static_cast<int>(f.size()) <= max_col)
       return Error{path, cur.line_number(), "column " + std::to_string(f.size()),
                    "expected at least " + std::to_string(max_col + 1) + " columns, found " + std::to_string(f.size())};
@@ -277,7 +332,132 @@ Result<ImuSeries> ReadImuBinary(const std::string& path) {
 Result<ImuSeries> ReadImu(const std::string& path, const std::string& format, const ImuReadOptions& opt) {
   if (format == "kfgins") return ReadImuKfgins(path, opt);
   if (format == "binary") return ReadImuBinary(path);
-  return Error{path, 0, "imu-format", "unknown IMU format '" + format + "' (kfgins, binary, or a csv column map)"};
+  if (format == "csv") return ReadImuCsv(path, opt.csv, opt);
+  return Error{path, 0, "imu-format", "unknown IMU format '" + format + "' (kfgins, binary, csv)"};
+}
+
+bool IsImuFormat(const std::string& format) { return format == "kfgins" || format == "binary" || format == "csv"; }
+
+namespace {
+
+struct UnitScale {
+  const char* name;
+  double scale;
+  bool increment;
+};
+// File unit -> SI; `increment` says whether the unit is an increment or a rate.
+constexpr UnitScale kGyroUnits[] = {{"rad", 1.0, true},        {"deg", kDeg, true},
+                                    {"rad/s", 1.0, false},     {"deg/s", kDegPerSec, false},
+                                    {"deg/h", kDegPerHour, false}};
+constexpr UnitScale kAccelUnits[] = {{"m/s", 1.0, true},        {"m/s^2", 1.0, false},
+                                     {"m/s2", 1.0, false},      {"g", kG0, false},
+                                     {"mg", 1e-3 * kG0, false}};
+constexpr UnitScale kTimeUnits[] = {{"s", 1.0, false}, {"ms", 1e-3, false}, {"us", 1e-6, false}, {"ns", 1e-9, false}};
+
+template <size_t N>
+const UnitScale* FindUnit(const UnitScale (&units)[N], const std::string& name, std::string* list) {
+  for (const UnitScale& u : units) {
+    *list += (list->empty() ? "" : ", ") + std::string(u.name);
+    if (name == u.name) return &u;
+  }
+  return nullptr;
+}
+
+// A column given as a 0-based number or a header name.
+void ReadColumn(const Config& c, const std::string& key, const YAML::Node& n, int* col, std::string* name) {
+  if (!n.IsScalar()) c.Fail(key, "expected a column number (0-based) or a header name");
+  const std::string v = n.Scalar();
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (!v.empty() && end == v.c_str() + v.size()) {
+    if (!(x >= 0 && x == std::floor(x) && x < 100000)) c.Fail(key, "column numbers are 0-based integers, got '" + v + "'");
+    *col = static_cast<int>(x);
+    name->clear();
+  } else {
+    if (Trim(v).empty()) c.Fail(key, "empty column name");
+    *name = v;
+  }
+}
+
+}  // namespace
+
+ImuCsvFormat ImuCsvFormatFromConfig(const Config& c, const std::string& prefix) {
+  const auto key = [&](const char* k) { return prefix.empty() ? std::string(k) : prefix + "." + k; };
+  static const char* kKeys[] = {"delimiter", "header_lines", "time_col", "time_unit", "time_scale", "time_kind",
+                                "gyro_cols", "accel_cols", "gyro_unit", "accel_unit", "gyro_scale", "accel_scale", "axes"};
+  std::string known;
+  for (const char* k : kKeys) known += (known.empty() ? "" : ", ") + std::string(k);
+  const YAML::Node root = prefix.empty() ? c.root() : c.Node(prefix);
+  ImuCsvFormat f;
+  if (!root) return f;
+  if (!root.IsMap()) c.Fail(prefix, "expected a mapping of column-map keys (" + known + ")");
+  for (const auto& kv : root) {
+    const std::string k = kv.first.as<std::string>();
+    bool ok = false;
+    for (const char* x : kKeys) ok = ok || k == x;
+    if (!ok) c.Fail(key(k.c_str()), "unknown column-map key '" + k + "' (known: " + known + ")");
+  }
+  if (c.Has(key("delimiter"))) {
+    const std::string d = c.GetString(key("delimiter"), ",");
+    if (d == "," || d == ";") f.delimiter = d[0];
+    else if (d == " " || d == "space" || d == "whitespace") f.delimiter = ' ';
+    else if (d == "\t" || d == "tab") f.delimiter = '\t';
+    else c.Fail(key("delimiter"), "must be ',', ';', 'space' or 'tab', got '" + d + "'");
+  }
+  f.header_lines = c.GetInt(key("header_lines"), f.header_lines);
+  if (f.header_lines < 0) c.Fail(key("header_lines"), "must be >= 0");
+  if (c.Has(key("time_col"))) ReadColumn(c, key("time_col"), c.Node(key("time_col")), &f.time_col, &f.time_name);
+  for (const char* k : {"gyro_cols", "accel_cols"}) {
+    if (!c.Has(key(k))) continue;
+    const YAML::Node n = c.Node(key(k));
+    if (!n.IsSequence() || n.size() != 3) c.Fail(key(k), "expected three columns [x, y, z] (0-based numbers or header names)");
+    const bool gyro = k[0] == 'g';
+    for (int i = 0; i < 3; ++i)
+      ReadColumn(c, key(k), n[i], gyro ? &f.gyro_cols[i] : &f.accel_cols[i], gyro ? &f.gyro_names[i] : &f.accel_names[i]);
+  }
+  if (c.Has(key("time_unit")) && c.Has(key("time_scale"))) c.Fail(key("time_scale"), "give time_unit or time_scale, not both");
+  if (c.Has(key("time_unit"))) {
+    std::string list;
+    const UnitScale* u = FindUnit(kTimeUnits, c.GetString(key("time_unit"), "s"), &list);
+    if (!u) c.Fail(key("time_unit"), "unknown time unit (" + list + ")");
+    f.time_scale = u->scale;
+  }
+  f.time_scale = c.GetDouble(key("time_scale"), f.time_scale);
+  if (!(f.time_scale > 0)) c.Fail(key("time_scale"), "must be > 0 (file unit -> seconds)");
+  f.time_kind = c.GetString(key("time_kind"), f.time_kind);
+  if (f.time_kind != "sow" && f.time_kind != "gps")
+    c.Fail(key("time_kind"), "must be sow (GPS seconds of week) or gps (seconds since 1980-01-06)");
+  std::string gl, al;
+  const UnitScale* gu = FindUnit(kGyroUnits, c.GetString(key("gyro_unit"), "rad/s"), &gl);
+  if (!gu) c.Fail(key("gyro_unit"), "unknown gyro unit (" + gl + ")");
+  const UnitScale* au = FindUnit(kAccelUnits, c.GetString(key("accel_unit"), gu->increment ? "m/s" : "m/s^2"), &al);
+  if (!au) c.Fail(key("accel_unit"), "unknown accelerometer unit (" + al + ")");
+  if (au->increment != gu->increment)
+    c.Fail(c.Has(key("accel_unit")) ? key("accel_unit") : key("gyro_unit"),
+           std::string("gyro_unit '") + gu->name + "' is " + (gu->increment ? "an increment" : "a rate") + " but accel_unit '" +
+               au->name + "' is " + (au->increment ? "an increment" : "a rate") + ": both must be increments or both rates");
+  f.increments = gu->increment;
+  const double gs = c.GetDouble(key("gyro_scale"), 1.0), as = c.GetDouble(key("accel_scale"), 1.0);
+  if (!(std::isfinite(gs) && gs != 0)) c.Fail(key("gyro_scale"), "must be finite and non-zero");
+  if (!(std::isfinite(as) && as != 0)) c.Fail(key("accel_scale"), "must be finite and non-zero");
+  f.gyro_scale = gs * gu->scale;
+  f.accel_scale = as * au->scale;
+  f.axes = c.GetString(key("axes"), f.axes);
+  if (auto m = AxisMapping(f.axes); !m) c.Fail(key("axes"), m.error().what);
+  std::string why;
+  if (!f.Validate(&why)) c.Fail(c.Has(key("header_lines")) || prefix.empty() ? key("header_lines") : prefix, why);
+  return f;
+}
+
+Result<ImuCsvFormat> ImuCsvFormatFromSpec(const std::string& spec) {
+  const bool inline_yaml = !Trim(spec).empty() && Trim(spec).front() == '{';
+  auto c = inline_yaml ? Config::FromString(spec, "--imu-csv") : Config::Load(spec);
+  if (!c) return c.error();
+  try {
+    return ImuCsvFormatFromConfig(c.value(), "");
+  } catch (const DataError& e) {
+    return e.error();
+  }
 }
 
 }  // namespace dgpos::io

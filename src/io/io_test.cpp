@@ -126,6 +126,117 @@ TEST_F(IoTest, GenericCsvRatesIntegratedByTrapezoid) {
   EXPECT_FALSE(ReadImuCsv(p, f).ok());
 }
 
+TEST_F(IoTest, CsvColumnMapFromConfigConvertsUserUnitsOnce) {
+  auto c = Config::FromString(
+      "imu:\n  format: csv\n  csv:\n    delimiter: ';'\n    header_lines: 2\n    time_col: t\n    time_unit: ms\n"
+      "    time_kind: gps\n    gyro_cols: [wx, 5, wz]\n    accel_cols: [1, 2, 3]\n    gyro_unit: deg/h\n"
+      "    accel_unit: mg\n    gyro_scale: 0.5\n    axes: RFU\n",
+      "m.yaml");
+  ASSERT_TRUE(c.ok());
+  const ImuCsvFormat f = ImuCsvFormatFromConfig(c.value(), "imu.csv");
+  EXPECT_EQ(f.delimiter, ';');
+  EXPECT_EQ(f.header_lines, 2);
+  EXPECT_EQ(f.time_name, "t");
+  EXPECT_EQ(f.time_scale, 1e-3);
+  EXPECT_EQ(f.time_kind, "gps");
+  EXPECT_EQ(f.gyro_names[0], "wx");
+  EXPECT_EQ(f.gyro_names[1], "");
+  EXPECT_EQ(f.gyro_cols[1], 5);
+  EXPECT_EQ(f.accel_cols, (std::array<int, 3>{1, 2, 3}));
+  EXPECT_DOUBLE_EQ(f.gyro_scale, 0.5 * kDeg / 3600.0);  // deg/h -> rad/s
+  EXPECT_DOUBLE_EQ(f.accel_scale, 1e-3 * 9.80665);       // mg -> m/s^2
+  EXPECT_FALSE(f.increments);
+  EXPECT_EQ(f.axes, "RFU");
+  // Increment units select increments; the accelerometer default follows the gyro.
+  auto d = Config::FromString("gyro_unit: deg\n", "--imu-csv");
+  const ImuCsvFormat g = ImuCsvFormatFromConfig(d.value(), "");
+  EXPECT_TRUE(g.increments);
+  EXPECT_DOUBLE_EQ(g.gyro_scale, kDeg);
+  EXPECT_EQ(g.accel_scale, 1.0);
+  // Inline spec as on the command line.
+  auto h = ImuCsvFormatFromSpec("{delimiter: tab, axes: BRU, gyro_unit: rad, accel_unit: m/s}");
+  ASSERT_TRUE(h.ok()) << h.error().Message();
+  EXPECT_EQ(h.value().delimiter, '\t');
+  EXPECT_EQ(h.value().axes, "BRU");
+}
+
+TEST_F(IoTest, CsvColumnMapErrorsNameFileLineKey) {
+  struct Case { const char* yaml; int line; const char* key; const char* what; };
+  const Case cases[] = {
+      {"imu:\n  csv:\n    gyro_colums: [1, 2, 3]\n", 3, "imu.csv.gyro_colums", "unknown column-map key"},
+      {"imu:\n  csv:\n    axes: FRD\n    gyro_cols: [1, 2]\n", 4, "imu.csv.gyro_cols", "three columns"},
+      {"imu:\n  csv:\n    accel_cols: [4, -5, 6]\n", 3, "imu.csv.accel_cols", "0-based integers"},
+      {"imu:\n  csv:\n    time_col: 1.5\n", 3, "imu.csv.time_col", "0-based integers"},
+      {"imu:\n  csv:\n    gyro_cols: [1, [2], 3]\n", 3, "imu.csv.gyro_cols", "column number"},
+      {"imu:\n  csv:\n    gyro_unit: deg/min\n", 3, "imu.csv.gyro_unit", "unknown gyro unit"},
+      {"imu:\n  csv:\n    gyro_unit: deg\n    accel_unit: g\n", 4, "imu.csv.accel_unit", "both must be increments"},
+      {"imu:\n  csv:\n    axes: FLD\n", 3, "imu.csv.axes", "right-handed"},
+      {"imu:\n  csv:\n    delimiter: '|'\n", 3, "imu.csv.delimiter", "must be"},
+      {"imu:\n  csv:\n    header_lines: -1\n", 3, "imu.csv.header_lines", ">= 0"},
+      {"imu:\n  csv:\n    time_unit: ms\n    time_scale: 0.001\n", 4, "imu.csv.time_scale", "not both"},
+      {"imu:\n  csv:\n    time_kind: utc\n", 3, "imu.csv.time_kind", "sow"},
+      {"imu:\n  csv:\n    header_lines: 0\n    gyro_cols: [a, b, c]\n", 3, "imu.csv.header_lines", "header_lines >= 1"},
+      {"imu:\n  csv: [1, 2]\n", 2, "imu.csv", "mapping"},
+  };
+  for (const Case& k : cases) {
+    auto c = Config::FromString(k.yaml, "m.yaml");
+    ASSERT_TRUE(c.ok()) << k.yaml;
+    try {
+      ImuCsvFormatFromConfig(c.value(), "imu.csv");
+      ADD_FAILURE() << "no error for\n" << k.yaml;
+    } catch (const DataError& e) {
+      EXPECT_EQ(e.error().file, "m.yaml");
+      EXPECT_EQ(e.error().line, k.line) << k.yaml;
+      EXPECT_EQ(e.error().field, k.key) << k.yaml;
+      EXPECT_NE(e.error().what.find(k.what), std::string::npos) << e.error().Message();
+    }
+  }
+  auto bad = ImuCsvFormatFromSpec("{gyro_unit: deg, axes: XYZ}");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().file, "--imu-csv");
+  EXPECT_EQ(bad.error().field, "axes");
+  auto missing = ImuCsvFormatFromSpec(P("nope.yaml"));
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.error().file, P("nope.yaml"));
+}
+
+TEST_F(IoTest, CsvColumnsByHeaderNameAndReadImuDispatch) {
+  // The same samples as a kfgins file (FRD increments) written with named, permuted columns
+  // in RFU axes: reading both must give identical series.
+  const ImuSeries a = RandomImu(50, 100.0);
+  ASSERT_TRUE(WriteImuKfgins(P("imu.txt"), a).ok());
+  auto k = ReadImu(P("imu.txt"), "kfgins", {1590});
+  ASSERT_TRUE(k.ok());
+  std::string s = "# exported\n\"ax\" ; ay;az;time;gx;gy;gz\n";
+  char buf[256];
+  for (const ImuSample& x : k.value().samples) {
+    std::snprintf(buf, sizeof buf, "%.17g;%.17g;%.17g;%.9f;%.17g;%.17g;%.17g\n", x.dv_b.x(), x.dv_b.y(), x.dv_b.z(),
+                  x.t.Sow(), x.dtheta_b.x(), x.dtheta_b.y(), x.dtheta_b.z());
+    s += buf;
+  }
+  const std::string p = Write("named.csv", s);
+  ImuReadOptions ro{1590};
+  ro.csv = ImuCsvFormatFromSpec("{delimiter: ';', header_lines: 2, time_col: time, gyro_cols: [gx, gy, gz], "
+                                "accel_cols: [ax, ay, az], gyro_unit: rad, axes: RFU}").value();
+  auto c = ReadImu(p, "csv", ro);
+  ASSERT_TRUE(c.ok()) << c.error().Message();
+  ASSERT_EQ(c.value().size(), k.value().size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(c.value().samples[i].t, k.value().samples[i].t);
+    EXPECT_EQ(c.value().samples[i].dtheta_b, k.value().samples[i].dtheta_b);
+    EXPECT_EQ(c.value().samples[i].dv_b, k.value().samples[i].dv_b);
+  }
+  ro.csv.gyro_names[1] = "wy";
+  auto e = ReadImu(p, "csv", ro);
+  ASSERT_FALSE(e.ok());
+  EXPECT_EQ(e.error().line, 2);
+  EXPECT_EQ(e.error().field, "gyro y");
+  EXPECT_NE(e.error().what.find("'wy'"), std::string::npos);
+  EXPECT_FALSE(ReadImu(p, "xsens").ok());
+  EXPECT_TRUE(IsImuFormat("csv"));
+  EXPECT_FALSE(IsImuFormat("CSV"));
+}
+
 TEST_F(IoTest, AxisMappingLetters) {
   EXPECT_TRUE(AxisMapping("RFU").value().isApprox(Eigen::Matrix3d::Identity()));
   EXPECT_TRUE(AxisMapping("FRD").value().isApprox(C_rfu_frd()));

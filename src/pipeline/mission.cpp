@@ -61,6 +61,9 @@ Result<MissionConfig> MissionFromConfig(const io::Config& cfg) {
   m.gps_week = cfg.GetInt("mission.gps_week", 0);
   m.imu_file = cfg.GetPath("imu.file");
   m.imu_format = cfg.GetString("imu.format", m.imu_format);
+  if (!io::IsImuFormat(m.imu_format)) cfg.Fail("imu.format", "unknown IMU format '" + m.imu_format + "' (kfgins, binary, csv)");
+  if (cfg.Has("imu.csv") && m.imu_format != "csv") cfg.Fail("imu.csv", "a column map needs imu.format: csv");
+  if (m.imu_format == "csv") m.imu_csv = io::ImuCsvFormatFromConfig(cfg, "imu.csv");
   m.imu_grade = cfg.GetString("imu.grade", m.imu_grade);
   m.gnss_solution_file = cfg.GetPath("gnss.solution");
   m.gnss_solution_format = cfg.GetString("gnss.solution_format", m.gnss_solution_format);

@@ -155,6 +155,7 @@ Result<MissionResult> RunStages(const MissionConfig& m, const std::string& out_d
     stage("read", [&](StageRecord& r, const ProgressFn&) {
       io::ImuReadOptions ro;
       ro.gps_week = m.gps_week;
+      ro.csv = m.imu_csv;
       imu = Take(io::ReadImu(m.imu_file, m.imu_format, ro));
       r.figures["imu_samples"] = imu.size();
       r.figures["imu_rate_hz"] = imu.nominal_rate_hz;

@@ -9,6 +9,7 @@
 #include "dgpos/fusion/integrate.hpp"
 #include "dgpos/fusion/options.hpp"
 #include "dgpos/io/config.hpp"
+#include "dgpos/io/imu_io.hpp"
 
 namespace dgpos::io {
 
@@ -17,7 +18,8 @@ struct IntegrateConfig {
   fusion::Options options;
   std::string mode = "lc";
   int gps_week = 0;
-  std::string imu_file, imu_format = "kfgins";
+  std::string imu_file, imu_format = "kfgins";  ///< kfgins | binary | csv
+  ImuCsvFormat imu_csv;                          ///< column map when imu_format is csv (imu.csv)
   std::string gnss_file, gnss_format = "kfgins";
   std::string out_file, log_file;
 };

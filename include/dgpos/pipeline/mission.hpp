@@ -13,6 +13,7 @@
 #include "dgpos/core/time.hpp"
 #include "dgpos/fusion/options.hpp"
 #include "dgpos/io/config.hpp"
+#include "dgpos/io/imu_io.hpp"
 
 namespace dgpos::pipeline {
 
@@ -21,7 +22,8 @@ struct MissionConfig {
   int gps_week = 0;  ///< for files tagged in seconds of week
 
   // Data.
-  std::string imu_file, imu_format = "kfgins";
+  std::string imu_file, imu_format = "kfgins";  ///< kfgins | binary | csv
+  io::ImuCsvFormat imu_csv;                      ///< column map when imu_format is csv (imu.csv)
   std::string imu_grade = "navigation";  ///< selects the filter's default sensor spec
   std::string gnss_solution_file, gnss_solution_format = "rtklib";  ///< loose coupling from a solution
   std::string rover_obs, base_obs;                ///< or DGPS from RINEX
