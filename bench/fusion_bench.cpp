@@ -41,6 +41,7 @@ const Drive& Data() {
     x.cfg = dgpos::io::ReadIntegrateConfig(c.value());
     dgpos::io::ImuReadOptions ro;
     ro.gps_week = x.cfg.gps_week;
+    ro.csv = x.cfg.imu_csv;
     auto imu = dgpos::io::ReadImu(x.cfg.imu_file, x.cfg.imu_format, ro);
     auto gnss = dgpos::io::ReadGnssSolution(x.cfg.gnss_file, x.cfg.gnss_format, x.cfg.gps_week);
     if (!imu || !gnss) {

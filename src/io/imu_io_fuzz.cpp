@@ -10,6 +10,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   (void)dgpos::io::ReadImuBinary(p);
   dgpos::io::ImuCsvFormat f;
   (void)dgpos::io::ReadImuCsv(p, f, {});
+  // Columns by header name (the header line is untrusted input too).
+  f.delimiter = ';';
+  f.time_name = "t";
+  f.gyro_names = {"wx", "wy", "\"wz\""};
+  (void)dgpos::io::ReadImuCsv(p, f, {});
   std::remove(p.c_str());
   return 0;
 }
