@@ -25,11 +25,13 @@ same() {  # data lines of two CSV outputs identical
   cmp -s <(grep -v '^#' "$1") <(grep -v '^#' "$2")
 }
 
-# 1. dgpos run: kfgins vs csv on a simulated mission.
-"$DGPOS" simulate -q --set seed=5 --out "$tmp/m" > /dev/null 2>&1 && ok || bad "simulate"
+# 1. dgpos run: kfgins vs csv on a simulated mission (two strips to keep it short; too few
+# photos for the delay scan, so without calibration).
+"$DGPOS" simulate -q --set seed=5 --set 'strips.order=[0,1]' --out "$tmp/m" > /dev/null 2>&1 && ok || bad "simulate"
 to_csv "$tmp/m/imu.txt" "$tmp/m/imu.csv"
-"$DGPOS" run -q --no-report "$tmp/m/mission.yaml" --out "$tmp/a" > "$tmp/a.txt" 2>&1 && ok || { bad "run kfgins"; cat "$tmp/a.txt"; }
-"$DGPOS" run -q --no-report "$tmp/m/mission.yaml" --out "$tmp/b" --set imu.file=imu.csv --set imu.format=csv \
+NOCAL="--set processing.calibrate=false"
+"$DGPOS" run -q --no-report "$tmp/m/mission.yaml" --out "$tmp/a" $NOCAL > "$tmp/a.txt" 2>&1 && ok || { bad "run kfgins"; cat "$tmp/a.txt"; }
+"$DGPOS" run -q --no-report "$tmp/m/mission.yaml" --out "$tmp/b" $NOCAL --set imu.file=imu.csv --set imu.format=csv \
   --set "imu.csv=$MAP" > "$tmp/b.txt" 2>&1 && ok || { bad "run csv"; cat "$tmp/b.txt"; }
 for f in trajectory.csv eo.csv checkpoints.csv ground.csv; do
   [ -s "$tmp/a/$f" ] && same "$tmp/a/$f" "$tmp/b/$f" && ok || bad "run: $f differs between kfgins and csv input"
