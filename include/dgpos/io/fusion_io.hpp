@@ -10,6 +10,7 @@
 #include "dgpos/fusion/options.hpp"
 #include "dgpos/fusion/tight_coupling.hpp"
 #include "dgpos/io/config.hpp"
+#include "dgpos/io/imu_io.hpp"
 
 namespace dgpos::io {
 
@@ -18,7 +19,8 @@ struct IntegrateConfig {
   fusion::Options options;
   std::string mode = "lc";
   int gps_week = 0;
-  std::string imu_file, imu_format = "kfgins";
+  std::string imu_file, imu_format = "kfgins";  ///< kfgins | binary | csv
+  ImuCsvFormat imu_csv;                          ///< column map when imu_format is csv (imu.csv)
   std::string gnss_file, gnss_format = "kfgins";
   std::string out_file, log_file;
   // Tight coupling (mode tc): RINEX files, base position, GNSS model (docs/formats.md).
