@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Renders a dgpos report.html in headless Chromium (Debian's chromium) and fails on a console
+# Renders a dgpos report.html (or compare.html) in headless Chromium (Debian's chromium) and fails on a console
 # error, a JavaScript exception or an empty chart: the report writes its own verdict into
 # #dgpos-status after drawing every chart. Usage: scripts/check-report.sh REPORT.html
 set -euo pipefail
@@ -14,4 +14,5 @@ status=$(printf '%s' "$dom" | grep -o '<div id="dgpos-status"[^>]*>[^<]*' | sed 
 echo "check-report: $status"
 if grep -E 'CONSOLE\(|Uncaught' "$prof/log" | grep -vi 'favicon' ; then echo "check-report: console errors above"; exit 1; fi
 case "$status" in OK*) ;; *) echo "check-report: FAIL"; exit 1;; esac
-case "$status" in *"charts=0 "*) echo "check-report: no charts"; exit 1;; esac
+# A document must draw something: dygraphs charts or SVG plots (compare.html has only SVG bars).
+case "$status" in *"charts=0 "*"plots=0 "*) echo "check-report: no charts"; exit 1;; esac

@@ -16,10 +16,13 @@ bool MissionConfig::Validate(std::string* why) const {
     return fail("gnss.rover needs gnss.base and gnss.nav");
   static const std::set<std::string> kPre = {"none", "butterworth", "dither", "bartlett", "hann", "hamming",
                                              "blackman", "kaiser", "remez", "ls", "ls+denoise"};
+  for (const auto& c : report_compare_methods)
+    if (!kPre.count(c)) return fail("report.compare: '" + c + "' is not a prefilter method");
   if (!kPre.count(prefilter)) return fail("processing.prefilter '" + prefilter + "' is not one of none, butterworth, "
                                           "dither, bartlett, hann, hamming, blackman, kaiser, remez, ls, ls+denoise");
   if (integration != "lc" && integration != "tc") return fail("processing.integration must be lc or tc");
   if (calibrate && reference_eo_file.empty()) return fail("processing.calibrate needs reference_eo");
+  if (report_compare && reference_eo_file.empty()) return fail("report.compare needs reference_eo");
   if (delay_from != "attitude" && delay_from != "positions") return fail("processing.delay_from must be attitude or positions");
   if (!image_points_file.empty() && !HasPhoto()) return fail("image_points need camera and events");
   if (static_window_sow && !(static_window_sow->second > static_window_sow->first))
@@ -50,7 +53,7 @@ std::optional<fusion::ImuErrorSpec> FilterSpecForGrade(const std::string& grade)
 Result<MissionConfig> MissionFromConfig(const io::Config& cfg) {
   static const std::set<std::string> kTop = {"mission", "imu", "gnss", "camera", "events", "image_points",
                                              "checkpoints", "reference_eo", "dem", "height_m", "truth", "processing",
-                                             "integration"};
+                                             "integration", "report"};
   for (const auto& kv : cfg.root()) {
     const std::string k = kv.first.as<std::string>();
     if (!kTop.count(k)) cfg.Fail(k, "unknown key (see docs/pipeline.md)");
@@ -98,6 +101,15 @@ Result<MissionConfig> MissionFromConfig(const io::Config& cfg) {
   m.calibrate = cfg.GetBool("processing.calibrate", m.calibrate);
   m.delay_from = cfg.GetString("processing.delay_from", m.delay_from);
   m.crs = cfg.GetString("processing.crs", "");
+  if (cfg.Has("report.compare")) {
+    const YAML::Node n = cfg.Node("report.compare");
+    if (n.IsSequence()) {
+      for (const auto& e : n) m.report_compare_methods.push_back(e.as<std::string>());
+      m.report_compare = true;
+    } else {
+      m.report_compare = cfg.GetBool("report.compare", false);
+    }
+  }
   if (cfg.Has("processing.static_window_sow")) {
     const auto v = cfg.GetDoubles("processing.static_window_sow", {});
     if (v.size() != 2) cfg.Fail("processing.static_window_sow", "expected [start_sow, end_sow]");

@@ -9,6 +9,7 @@
 #include "dgpos/geodesy/projection.hpp"
 #include "dgpos/geodesy/wgs84.hpp"
 #include "dgpos/gnss/adop.hpp"
+#include "dgpos/pipeline/compare.hpp"
 #include "dgpos/report/html_report.hpp"
 
 namespace dgpos::pipeline {
@@ -41,6 +42,7 @@ nlohmann::json MissionConfigJson(const MissionConfig& m) {
   j["reference_eo"] = m.reference_eo_file;
   j["processing"] = {{"prefilter", m.prefilter}, {"integration", m.integration}, {"smooth", m.smooth},
                      {"adaptive", m.adaptive}, {"calibrate", m.calibrate}, {"crs", m.crs}};
+  j["report"] = {{"compare", m.report_compare}, {"compare_methods", m.report_compare_methods}};
   const auto& s = m.fusion.imu;
   j["filter_imu_spec"] = {{"gyro_arw_deg_sqrt_h", s.gyro_arw / kDegPerSqrtHour},
                           {"accel_vrw_mps_sqrt_h", s.accel_vrw / kMpsPerSqrtHour},
@@ -216,6 +218,66 @@ std::string RenderMissionReport(const MissionReportData& d) {
       if (d.checkpoints.count(k)) t.push_back(StatsRow(k, d.checkpoints.at(k), 1.0, 3));
     r.AddTable({"component [m]", "n", "mean", "std", "rms", "max dev"}, t);
   }
+  if (!d.compare.empty()) {
+    for (const auto& n : d.compare_notes) r.AddNote(n);
+    AddCompareSection(r, d.compare);
+  }
+  return r.Render();
+}
+
+}  // namespace dgpos::pipeline
+
+// ---- The prefilter comparison (thesis Table 3.2, Figs 3.4 and 7.7): compare.html and the
+// report's comparison section. Self-contained: uses only CompareRow and the report module.
+
+namespace dgpos::pipeline {
+
+void AddCompareSection(report::HtmlReport& r, const std::vector<CompareRow>& rows) {
+  r.AddHeading("Prefiltering methods and CKF vs AKF at the exposure stations (thesis Table 3.2, Figs 3.4, 7.7)");
+  r.AddParagraph("INS/DGPS minus reference attitude at the exposure stations [arcsec]: mean, standard deviation, "
+                 "RMS = sqrt(std^2 + mean^2) and maximal deviation from the mean, as in the thesis' Table 3.2.");
+  auto cell = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.2f", v / kArcsec);
+    return std::string(b);
+  };
+  std::vector<std::vector<std::string>> t;
+  for (const auto& row : rows) {
+    std::vector<std::string> c = {row.method, row.filter, std::to_string(row.azimuth.n)};
+    for (const ComponentStats* s : {&row.azimuth, &row.roll, &row.pitch})
+      for (double v : {s->mean, s->std, s->rms, s->max_dev}) c.push_back(cell(v));
+    t.push_back(c);
+  }
+  r.AddTable({"method", "filter", "n", "azimuth mean", "azimuth std", "azimuth rms", "azimuth maxdev", "roll mean",
+              "roll std", "roll rms", "roll maxdev", "pitch mean", "pitch std", "pitch rms", "pitch maxdev"},
+             t);
+  // Bar chart of the RMS per method (Figs 3.4 / 7.7), one bar per filter, per axis.
+  std::vector<std::string> methods, filters;
+  for (const auto& row : rows) {
+    if (std::find(methods.begin(), methods.end(), row.method) == methods.end()) methods.push_back(row.method);
+    if (std::find(filters.begin(), filters.end(), row.filter) == filters.end()) filters.push_back(row.filter);
+  }
+  for (const char* axis : {"azimuth", "roll", "pitch"}) {
+    std::vector<std::vector<double>> v(filters.size(), std::vector<double>(methods.size(), NAN));
+    for (const auto& row : rows) {
+      const size_t fi = std::find(filters.begin(), filters.end(), row.filter) - filters.begin();
+      const size_t mi = std::find(methods.begin(), methods.end(), row.method) - methods.begin();
+      const ComponentStats& s = std::string(axis) == "azimuth" ? row.azimuth
+                                : std::string(axis) == "roll"  ? row.roll
+                                                               : row.pitch;
+      v[fi][mi] = s.rms / kArcsec;
+    }
+    std::vector<std::string> names;
+    for (const auto& f : filters) names.push_back(f == "akf" ? "AKF (adaptive)" : f == "ckf" ? "CKF (conventional)" : f);
+    r.AddBarChart(std::string(axis) + " RMS per prefilter method", "RMS [arcsec]", methods, names, v);
+  }
+}
+
+std::string RenderCompareReport(const std::string& mission_name, const std::vector<CompareRow>& rows,
+                                const std::vector<std::string>& notes) {
+  report::HtmlReport r("dgpos prefilter comparison — " + mission_name);
+  for (const auto& n : notes) r.AddNote(n);
+  AddCompareSection(r, rows);
   return r.Render();
 }
 

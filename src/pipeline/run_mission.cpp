@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -24,7 +25,9 @@
 #include "dgpos/photo/camera.hpp"
 #include "dgpos/photo/exterior_orientation.hpp"
 #include "dgpos/photo/georef.hpp"
+#include "dgpos/pipeline/compare.hpp"
 #include "dgpos/pipeline/mission_report.hpp"
+#include "dgpos/pipeline/prefilter_stage.hpp"
 
 namespace dgpos::pipeline {
 namespace fs = std::filesystem;
@@ -81,6 +84,45 @@ class Staging {
  private:
   std::string out_, dir_;
 };
+
+/// The prefilter comparison for the report: run it (`report.compare`: compare.csv and
+/// compare.html are written with the run) or show OUT/compare.csv (from dgpos compare).
+void AttachComparison(const MissionConfig& m, const std::string& out_dir, const Staging& st, bool quiet,
+                      MissionReportData* rep, StageRecord* rec) {
+  if (m.report_compare) {
+    MissionConfig variant = m;
+    variant.report_compare = false;
+    CompareOptions co;
+    co.quiet = true;
+    co.methods = m.report_compare_methods;
+    if (!quiet)
+      std::fprintf(stderr, "compare: %zu prefilter methods x CKF/AKF\n",
+                   co.methods.empty() ? PrefilterMethods().size() : co.methods.size());
+    CompareCalibration cal;
+    const std::string runs = st("compare-runs");
+    auto rows = RunCompare(variant, runs, co, &cal);
+    std::error_code ec;
+    fs::remove_all(runs, ec);
+    if (!rows) throw DataError(rows.error());
+    rep->compare = rows.value();
+    rep->compare_notes = CompareNotes(cal);
+    Ok(io::WriteFileAtomic(st("compare.csv"), CompareCsv(rep->compare)));
+    Ok(io::WriteFileAtomic(st("compare.html"), RenderCompareReport(m.name, rep->compare, rep->compare_notes)));
+    rec->figures["source"] = "report.compare";
+  } else {
+    const std::string path = (fs::path(out_dir) / "compare.csv").string();
+    auto rows = ReadCompareCsv(path);
+    if (!rows) {  // an old or foreign file does not stop the run; the report says why
+      rep->notes.push_back("The comparison table is not shown: " + rows.error().Message());
+      rec->figures["error"] = rows.error().Message();
+      return;
+    }
+    rep->compare = rows.value();
+    rep->compare_notes = {"Comparison table read from " + path + " (written by dgpos compare; not rerun here)."};
+    rec->figures["source"] = path;
+  }
+  rec->figures["rows"] = rep->compare.size();
+}
 
 }  // namespace
 
@@ -174,6 +216,8 @@ Result<MissionResult> RunMission(const MissionConfig& m, const std::string& out_
       r.figures["alignment"] = integ.alignment.method;
       r.figures["initial_heading_deg"] = integ.alignment.heading_rad / kDeg;
       r.figures["smoother_bytes"] = integ.smoother_bytes;
+      res.time_offset_s = integ.final_state.time_offset_s;
+      if (m.fusion.states.time_offset) r.figures["time_offset_ms"] = res.time_offset_s * 1e3;
     });
     const Trajectory& traj = m.smooth && !integ.smoothed.records.empty() ? integ.smoothed : integ.forward;
     rep.traj = &traj;
@@ -265,6 +309,7 @@ Result<MissionResult> RunMission(const MissionConfig& m, const std::string& out_
           rep.delay_scan_cost = cr.delay.scan_cost_rad2;
         });
       }
+      res.camera = cam;
       std::vector<photo::ExteriorOrientation> eo;
       stage("eo", [&](StageRecord& r, const ProgressFn&) {
         eo = Take(photo::ComputeExteriorOrientation(traj, events, cam, frame));
@@ -383,7 +428,9 @@ Result<MissionResult> RunMission(const MissionConfig& m, const std::string& out_
       }
     }
 
-    // 7. Summary and report.
+    // 7. Comparison table (optional), summary and report.
+    if (opt.report && (m.report_compare || fs::exists(fs::path(out_dir) / "compare.csv")))
+      stage("compare", [&](StageRecord& r, const ProgressFn&) { AttachComparison(m, out_dir, st, opt.quiet, &rep, &r); });
     nlohmann::json& S = res.summary;
     S["dgpos_version"] = DGPOS_VERSION;
     S["mission"] = m.name;

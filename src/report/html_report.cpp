@@ -159,6 +159,64 @@ void HtmlReport::AddXyPlot(const std::string& title, const std::string& x_label,
   ++num_plots_;
 }
 
+void HtmlReport::AddBarChart(const std::string& title, const std::string& y_label,
+                             const std::vector<std::string>& categories, const std::vector<std::string>& series,
+                             const std::vector<std::vector<double>>& values) {
+  if (values.size() != series.size()) throw std::invalid_argument("bar chart '" + title + "': series/values mismatch");
+  double vmax = 0.0;
+  size_t nfinite = 0;
+  for (const auto& v : values) {
+    if (v.size() != categories.size()) throw std::invalid_argument("bar chart '" + title + "': categories/values mismatch");
+    for (double x : v)
+      if (std::isfinite(x)) { vmax = std::max(vmax, x); ++nfinite; }
+  }
+  if (nfinite == 0 || categories.empty()) throw std::invalid_argument("bar chart '" + title + "': no data");
+  if (!(vmax > 0.0)) vmax = 1.0;
+  const double W = 860, H = 400, ml = 70, mr = 20, mt = 30, mb = 90;
+  const double gw = (W - ml - mr) / static_cast<double>(categories.size());
+  const double bw = 0.8 * gw / static_cast<double>(std::max<size_t>(1, series.size()));
+  auto Y = [&](double v) { return H - mb - v / vmax * (H - mt - mb); };
+  char b[320];
+  std::string svg = "<div class=\"chart\"><div class=\"ctitle\">" + Escape(title) + "</div><svg class=\"xy bar\" width=\"" +
+                    Num(W) + "\" height=\"" + Num(H) + "\" xmlns=\"http://www.w3.org/2000/svg\">";
+  for (int k = 0; k <= 4; ++k) {  // horizontal grid with values
+    const double v = vmax * k / 4;
+    std::snprintf(b, sizeof b, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>"
+                  "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\" text-anchor=\"end\">%.3g</text>",
+                  ml, W - mr, Y(v), Y(v), ml - 4, Y(v) + 4, v);
+    svg += b;
+  }
+  svg += "<text x=\"14\" y=\"" + Num((H - mb + mt) / 2) + "\" text-anchor=\"middle\" font-size=\"12\" transform=\"rotate(-90 14 " +
+         Num((H - mb + mt) / 2) + ")\">" + Escape(y_label) + "</text>";
+  for (size_t c = 0; c < categories.size(); ++c) {
+    const double x0 = ml + gw * c + 0.1 * gw;
+    for (size_t s = 0; s < series.size(); ++s) {
+      const double v = values[s][c];
+      if (!std::isfinite(v)) continue;
+      std::snprintf(b, sizeof b, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"%s\"><title>",
+                    x0 + bw * s, Y(std::max(v, 0.0)), bw * 0.95, H - mb - Y(std::max(v, 0.0)), kPalette[s % 8]);
+      svg += b;
+      svg += Escape(categories[c] + " / " + series[s]) + ": " + Num(v) + "</title></rect>";
+    }
+    const double xc = ml + gw * (c + 0.5);
+    std::snprintf(b, sizeof b, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\" text-anchor=\"end\" transform=\"rotate(-40 %.1f %.1f)\">",
+                  xc, H - mb + 14, xc, H - mb + 14);
+    svg += b;
+    svg += Escape(categories[c]) + "</text>";
+  }
+  svg += "<line x1=\"" + Num(ml) + "\" x2=\"" + Num(W - mr) + "\" y1=\"" + Num(H - mb) + "\" y2=\"" + Num(H - mb) +
+         "\" stroke=\"#888\"/>";
+  double lx = W - mr - 150 * static_cast<double>(series.size());
+  for (size_t s = 0; s < series.size(); ++s, lx += 150) {
+    std::snprintf(b, sizeof b, "<rect x=\"%.1f\" y=\"8\" width=\"10\" height=\"10\" fill=\"%s\"/>", lx, kPalette[s % 8]);
+    svg += b;
+    svg += "<text x=\"" + Num(lx + 14) + "\" y=\"17\" font-size=\"11\">" + Escape(series[s]) + "</text>";
+  }
+  svg += "</svg></div>\n";
+  body_ += svg;
+  ++num_plots_;
+}
+
 std::string HtmlReport::Render() const {
   std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + Escape(title_) + "</title>\n<style>";
   h += kDygraphsCss;

@@ -44,6 +44,13 @@ struct MissionConfig {
   std::string crs;                  ///< "" = Transverse Mercator centred on the mission
   fusion::Options fusion;           ///< filter options (sensor spec from imu_grade unless given)
 
+  // Report.
+  /// `report.compare`: also run the prefilter comparison (dgpos compare, thesis Table 3.2)
+  /// and show its table in report.html (writes compare.csv and compare.html): true (every
+  /// method) or a list of methods.
+  bool report_compare = false;
+  std::vector<std::string> report_compare_methods;  ///< empty: all
+
   /// Where each key came from, for error messages.
   std::string path;
 

@@ -16,6 +16,7 @@
 #include "dgpos/gnss/rtk.hpp"
 #include "dgpos/io/progress.hpp"
 #include "dgpos/photo/exterior_orientation.hpp"
+#include "dgpos/pipeline/compare.hpp"
 #include "dgpos/pipeline/mission.hpp"
 #include "dgpos/pipeline/run_mission.hpp"
 
@@ -53,6 +54,8 @@ struct MissionReportData {
   std::vector<StageRecord> stages;
   std::map<std::string, ComponentStats> eo_vs_reference, checkpoints;
   std::vector<std::string> notes;              ///< e.g. where the simulation differs from the thesis
+  std::vector<CompareRow> compare;             ///< prefilter comparison (report.compare or OUT/compare.csv)
+  std::vector<std::string> compare_notes;
 };
 
 /// The report document (self-contained HTML).

@@ -6,6 +6,7 @@
 ///   -> check-point statistics -> summary.json + report.html
 /// Outputs are staged and moved into the output folder only when every stage succeeded.
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 
 #include "dgpos/core/error.hpp"
 #include "dgpos/io/progress.hpp"
+#include "dgpos/photo/camera.hpp"
 #include "dgpos/pipeline/mission.hpp"
 
 namespace dgpos::pipeline {
@@ -44,6 +46,10 @@ struct MissionResult {
   /// EO minus reference at the exposure stations: roll, pitch, azimuth [rad]; E, N, H [m].
   std::map<std::string, ComponentStats> eo_vs_reference;
   std::map<std::string, ComponentStats> checkpoints;  ///< de, dn, dh [m]
+  /// The camera the EO was computed with (after calibration when `processing.calibrate`).
+  std::optional<photo::Camera> camera;
+  /// The GNSS-IMU time offset at the end of the forward filter [s] (estimated or given).
+  double time_offset_s = 0.0;
 };
 
 /// Process `m` into `out_dir` (created). Errors name the file and line of the bad input;

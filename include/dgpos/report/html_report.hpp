@@ -36,6 +36,12 @@ class HtmlReport {
   void AddXyPlot(const std::string& title, const std::string& x_label, const std::string& y_label,
                  const std::vector<XySeries>& series, bool equal_axes = true);
 
+  /// Grouped bar chart as inline SVG: one group per category (x axis), one bar per series
+  /// (values[series][category]; NaN = no bar). Throws std::invalid_argument on mismatched
+  /// sizes or no finite value.
+  void AddBarChart(const std::string& title, const std::string& y_label, const std::vector<std::string>& categories,
+                   const std::vector<std::string>& series, const std::vector<std::vector<double>>& values);
+
   /// The whole document.
   std::string Render() const;
   /// Number of charts (dygraphs) and SVG plots added.
