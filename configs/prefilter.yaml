@@ -9,7 +9,7 @@ prefilter:
   transition_hz: 2.0      # remez / ls: stop band from cutoff + transition [Hz]
   kaiser_beta: 5.0        # kaiser window shape
   weights: [100, 1]       # remez / ls: [pass, stop] weights (heavy pass band, as the thesis)
-  butter_order: 4         # butterworth comparison filter order
+  butter_order: 9         # butterworth comparison filter order (thesis Table 3.2: 9, cut-off 8 Hz)
   phase: zero             # zero (forward-backward) | linear (tags shifted by L/2) | causal
   quantity: increments    # increments | rates (divide by each interval, filter, multiply back)
   gap_factor: 1.5         # an interval above 1.5 x nominal splits the record (never filtered across)

@@ -19,9 +19,9 @@ imu:
     powerlaw_gamma: [-2, -2, -2]
     powerlaw_sigma_arcsec: [1.5, 1.5, 1.5]
     quantum_arcsec: 0.5
-    vibration_deg_s: [0.005, 0.05, 0.005]
+    vibration_deg_s: [0.56, 6, 0.56]
     dither_hz: [9, 20, 30]
-    dither_amplitude_deg_s: 0.2
+    dither_amplitude_deg_s: 0.02
   accel:
     bias_ug: [25, -20, 30]
     gm_sigma_ug: 10

@@ -532,8 +532,9 @@ Result<IntegrationResult> IntegrateLooselyCoupled(const ImuSeries& imu, const Gn
       out.smoothed.records[i] = r;
     }
   }
-  if (L.toff >= 0) {
-    // Express the outputs in the GNSS (GPS) time scale, keeping the IMU tags: the record
+  if (L.toff >= 0 || opt.time_offset_s != 0.0) {
+    // Express the outputs in the GNSS (GPS) time scale (with the time-offset state, or with a
+    // given fixed offset: Options::time_offset_s without the state), keeping the IMU tags: the record
     // tagged T is the state at IMU time T - offset, interpolated in the IMU-time trajectory
     // (forward: the offset estimate of that record; smoothed: the final estimate, a constant
     // state). Records whose IMU time falls outside the record are dropped. docs/fusion.md 5.4.

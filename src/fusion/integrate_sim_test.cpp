@@ -221,20 +221,33 @@ TEST(IntegrateLcSimFlight, FullNavigationGradeModelWithSensorDelay) {
   const double tau = res.value().final_state.time_offset_s;
   RecordProperty("time_offset_s", std::to_string(tau));
   EXPECT_NEAR(tau, -0.055, 0.002);
+  // The attitude is judged on 1-s means (64 records): the simulated flight vibration, a 16 Hz
+  // line of 3.6' in roll and 20" in pitch/azimuth (thesis Fig. 4.10), passes unfiltered into
+  // the attitude and averages out exactly over 16 periods; what remains is the filter's error.
   double s_h = 0, s_rp = 0, s_hd = 0;
-  int n = 0;
+  int n = 0, nb = 0;
   for (const sim::StripWindow& w : f.strips) {
+    Eigen::Vector3d block = Eigen::Vector3d::Zero();
+    int nblock = 0;
     for (const TrajectoryRecord& r : res.value().smoothed.records) {
       if (r.t < w.start || r.t > w.end) continue;
       const auto e = Errors(r);
       s_h += e.head<2>().squaredNorm();
-      s_rp += 0.5 * (e(6) * e(6) + e(7) * e(7));
-      s_hd += e(8) * e(8);
       ++n;
+      block += e.tail<3>();
+      if (++nblock == 64) {
+        block /= 64.0;
+        s_rp += 0.5 * (block(0) * block(0) + block(1) * block(1));
+        s_hd += block(2) * block(2);
+        ++nb;
+        block.setZero();
+        nblock = 0;
+      }
     }
   }
   ASSERT_GT(n, 1000);
-  const double h = std::sqrt(s_h / n), rp = std::sqrt(s_rp / n), hd = std::sqrt(s_hd / n);
+  ASSERT_GT(nb, 20);
+  const double h = std::sqrt(s_h / n), rp = std::sqrt(s_rp / nb), hd = std::sqrt(s_hd / nb);
   RecordProperty("strips_smoothed_h_rms_m", std::to_string(h));
   RecordProperty("strips_smoothed_roll_pitch_rms_arcsec", std::to_string(rp / kArcsec));
   RecordProperty("strips_smoothed_heading_rms_arcmin", std::to_string(hd / kArcmin));

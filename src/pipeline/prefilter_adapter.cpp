@@ -21,8 +21,11 @@ Result<ImuSeries> RunPrefilterStage(const ImuSeries& imu, const std::string& met
   }
   o.method = method;
   // Butterworth is the thesis' bad example because commercial designs run it causally
-  // (non-linear phase, Table 3.2); run it so unless a config says otherwise.
-  if (method == "butterworth" && config_path.empty()) o.phase = "causal";
+  // (non-linear phase, Table 3.2: order 9, cut-off 8 Hz); run it so unless a config says otherwise.
+  if (method == "butterworth" && config_path.empty()) {
+    o.phase = "causal";
+    o.butter_order = 9;
+  }
   // Spike windows come from the static data (thesis 3.1), not from the flight's motion.
   if (static_s > 0 && o.dither_static_s == 0) o.dither_static_s = static_s;
   std::string why;

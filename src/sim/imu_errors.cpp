@@ -104,7 +104,11 @@ std::optional<ImuErrorModel> GradeModel(const std::string& grade) {
     m.gyro.powerlaw_gamma = Eigen::Vector3d(-2.0, -2.0, -2.0);
     m.gyro.powerlaw_sigma = Eigen::Vector3d::Constant(1.5 * kArcsec);
     m.gyro.quantum = 0.5 * kArcsec;
-    m.gyro.vibration = Eigen::Vector3d(0.005, 0.05, 0.005) * kDegPerSec;  // roll axis (y) strongest
+    // In flight the thesis' noise estimates of the LTN-90-100 in the P68C (Fig. 4.10, 7.2.1)
+    // are ~20" per 64-Hz sample in pitch and azimuth and 3.6' in roll (ten times stronger):
+    // a 16 Hz line of A deg/s gives A * dt * sinc(f dt) / sqrt(2) per sample, so 0.56 deg/s
+    // -> 20", 6.0 deg/s -> 216" (docs/simulator.md "Vibration").
+    m.gyro.vibration = Eigen::Vector3d(0.56, 6.0, 0.56) * kDegPerSec;  // roll axis (y) strongest
     m.accel.bias = Eigen::Vector3d(25.0, -20.0, 30.0) * kMicroG;
     m.accel.gm_sigma = 10.0 * kMicroG;
     m.accel.gm_tau_s = 3600.0;
@@ -115,7 +119,10 @@ std::optional<ImuErrorModel> GradeModel(const std::string& grade) {
     m.accel.quantum = 0.1e-3;  // 0.1 mm/s
     m.accel.vibration = Eigen::Vector3d(0.05, 0.02, 0.1);
     m.dither_hz = {9.0, 20.0, 30.0};
-    m.dither_amplitude = 0.2 * kDegPerSec;
+    // Engines off, the thesis finds 1-2" per sample in pitch and azimuth (white + its
+    // derivative, Fig. 4.10): residual dither lines of 0.02 deg/s (~1.2" per sample for the
+    // three lines) with the 1.5" gamma = -2 term; docs/simulator.md "Dither".
+    m.dither_amplitude = 0.02 * kDegPerSec;
     m.delay_s = 0.055;
     return m;
   }
@@ -235,7 +242,9 @@ ImuSeries ApplyImuErrors(const ImuSeries& ideal, const ImuErrorModel& model, uin
     dt[i] = i == 0 ? nominal : SecondsBetween(ideal.samples[i].t, ideal.samples[i - 1].t);
     t1[i] = SecondsBetween(ideal.samples[i].t, origin);
     t0[i] = t1[i] - dt[i];
-    vib[i] = VibrationLevel(vibration, ideal.samples[i].t);
+    // The level over the sample's interval (t - dt, t], taken at its middle: the sample
+    // tagged at the end of the engines-off static has no vibration in it.
+    vib[i] = VibrationLevel(vibration, ideal.samples[i].t - SecondsToNs(0.5 * dt[i]));
   }
   std::vector<Eigen::Vector3d> g(n), a(n);
   for (size_t i = 0; i < n; ++i) {

@@ -106,6 +106,9 @@ TEST(ImuErrors, NoVibrationOutsideTheWindows) {
   const std::vector<VibrationWindow> vib{{in.samples[320].t, in.samples.back().t + 1, 1.0}};
   const ImuSeries out = ApplyImuErrors(in, m, 3, vib);
   EXPECT_EQ(out.samples[100].dtheta_b.y(), 0.0);
+  // The sample tagged at the window's start measures the interval before it: no vibration.
+  EXPECT_EQ(out.samples[320].dtheta_b.y(), 0.0);
+  EXPECT_NE(out.samples[321].dtheta_b.y(), 0.0);
   double mx = 0.0;
   for (size_t i = 320; i < out.size(); ++i) mx = std::max(mx, std::abs(out.samples[i].dtheta_b.y()));
   // 16 Hz sinusoid of 0.1 deg/s sampled at 64 Hz: increments 2 A/ω sin(ω dt/2) sin(phase_k)
