@@ -85,6 +85,8 @@ TEST(CompareReport, TableAndOneBarChartPerAxis) {
     ++bars;
   EXPECT_EQ(bars, 3u);  // azimuth, roll, pitch
   EXPECT_NE(html.find("none / AKF (adaptive): 9"), std::string::npos);
+  // The thesis' azimuth RMS of no prefiltering: sqrt(0.025^2 + 0.025^2) deg = 127.3".
+  EXPECT_NE(html.find("none / thesis Table 3.2 (real flight): 127.27"), std::string::npos);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "dgpos/core/rotation.hpp"
 #include "dgpos/core/units.hpp"
@@ -235,7 +236,9 @@ namespace dgpos::pipeline {
 void AddCompareSection(report::HtmlReport& r, const std::vector<CompareRow>& rows) {
   r.AddHeading("Prefiltering methods and CKF vs AKF at the exposure stations (thesis Table 3.2, Figs 3.4, 7.7)");
   r.AddParagraph("INS/DGPS minus reference attitude at the exposure stations [arcsec]: mean, standard deviation, "
-                 "RMS = sqrt(std^2 + mean^2) and maximal deviation from the mean, as in the thesis' Table 3.2.");
+                 "RMS and maximal deviation from the mean, as in the thesis' Table 3.2. The azimuth chart also shows "
+                 "the thesis' values (real LTN-90-100 flight); why a simulation's levels differ is in "
+                 "docs/thesis-reproduction.md.");
   auto cell = [](double v) {
     char b[32];
     std::snprintf(b, sizeof b, "%.2f", v / kArcsec);
@@ -269,6 +272,22 @@ void AddCompareSection(report::HtmlReport& r, const std::vector<CompareRow>& row
     }
     std::vector<std::string> names;
     for (const auto& f : filters) names.push_back(f == "akf" ? "AKF (adaptive)" : f == "ckf" ? "CKF (conventional)" : f);
+    if (std::string(axis) == "azimuth") {
+      // The thesis' azimuth RMS, sqrt(STD^2 + mean^2) of Table 3.2 (LTN-90-100, real flight).
+      static const std::map<std::string, double> kThesisDeg = {
+          {"none", std::hypot(0.025, 0.025)},  {"butterworth", std::hypot(0.038, 0.010)},
+          {"dither", std::hypot(0.021, 0.014)}, {"bartlett", std::hypot(0.005, 0.001)},
+          {"hann", std::hypot(0.005, 0.001)},   {"hamming", std::hypot(0.005, 0.001)},
+          {"blackman", std::hypot(0.005, 0.001)}, {"remez", std::hypot(0.006, 0.002)},
+          {"ls", std::hypot(0.005, 0.001)}};
+      std::vector<double> th;
+      for (const auto& mth : methods) {
+        auto it = kThesisDeg.find(mth);
+        th.push_back(it == kThesisDeg.end() ? NAN : it->second * 3600.0);
+      }
+      v.push_back(th);
+      names.push_back("thesis Table 3.2 (real flight)");
+    }
     r.AddBarChart(std::string(axis) + " RMS per prefilter method", "RMS [arcsec]", methods, names, v);
   }
 }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job end to end (issue 8): the bundled demo mission, a mission simulated with other
-# site/heading/seed values through `dgpos run`, GNU-parallel batch, the report rendered in
-# headless Chromium, and bad mission input (exit 2 naming FILE:LINE, nothing left behind).
+# site/heading/seed values through `dgpos run`, GNU-parallel batch, the report and the
+# comparison (compare.html, report.compare) rendered in headless Chromium, and bad mission
+# input (exit 2 naming FILE:LINE, nothing left behind).
 set -u
 DGPOS=${DGPOS:?}; SRC=${DGPOS_SOURCE_DIR:?}
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -37,10 +38,42 @@ if command -v chromium >/dev/null 2>&1; then
     bash "$SRC/scripts/check-report.sh" "$tmp/demo/results/report.html" && ok || bad "report does not render cleanly"
 elif [ "${CI:-}" = true ]; then bad "chromium missing in CI"; else echo "note: chromium absent, report render not checked"; fi
 
+# 1b. The comparison (thesis Table 3.2): `dgpos compare` writes compare.csv and compare.html;
+# on the demo (flight vibration of the thesis' level) an FIR band-limit lowers the azimuth RMS.
+"$DGPOS" compare -q "$tmp/demo/mission/mission.yaml" --methods none,hann --no-akf --calibration each \
+  --set processing.delay_from=positions --out "$tmp/cmp" > "$tmp/cmp.txt" 2>&1 && ok || { bad "compare"; cat "$tmp/cmp.txt"; }
+$py - "$tmp/cmp/compare.csv" <<'PY' && ok || bad "compare.csv"
+import csv, sys
+rows = {r["method"]: r for r in csv.DictReader(open(sys.argv[1]))}
+none, hann = float(rows["none"]["azimuth_rms_arcsec"]), float(rows["hann"]["azimuth_rms_arcsec"])
+print("compare: azimuth rms none %.2f\", hann %.2f\"" % (none, hann))
+sys.exit(0 if len(rows) == 2 and int(rows["hann"]["n_photos"]) > 50 and hann < none else 1)
+PY
+grep -q 'svg class="xy bar"' "$tmp/cmp/compare.html" && ok || bad "compare.html has no bar chart"
+# `dgpos run` into that folder shows its compare.csv in report.html; report.compare runs it.
+"$DGPOS" run -q "$tmp/demo/mission/mission.yaml" --set processing.delay_from=positions --out "$tmp/cmp" \
+  > "$tmp/cmprun.txt" 2>&1 && ok || { bad "run with compare.csv"; cat "$tmp/cmprun.txt"; }
+grep -q "Prefiltering methods and CKF vs AKF" "$tmp/cmp/report.html" && ok || bad "report.html lacks the comparison"
+"$DGPOS" run -q "$tmp/demo/mission/mission.yaml" --set processing.delay_from=positions --set 'report.compare=[hann]' \
+  --out "$tmp/cmprc" > "$tmp/cmprc.txt" 2>&1 && ok || { bad "run with report.compare"; cat "$tmp/cmprc.txt"; }
+[ "$(grep -c '^hann,' "$tmp/cmprc/compare.csv" 2>/dev/null)" = 2 ] && ok || bad "report.compare: compare.csv (hann ckf + akf)"
+grep -q "Calibrated once" "$tmp/cmprc/report.html" && ok || bad "report.compare: report lacks the comparison notes"
+[ ! -e "$tmp/cmprc/compare-runs" ] && ok || bad "report.compare left its runs behind"
+if command -v chromium >/dev/null 2>&1; then
+  bash "$SRC/scripts/check-report.sh" "$tmp/cmp/compare.html" ||
+    bash "$SRC/scripts/check-report.sh" "$tmp/cmp/compare.html" && ok || bad "compare.html does not render cleanly"
+  bash "$SRC/scripts/check-report.sh" "$tmp/cmprc/report.html" ||
+    bash "$SRC/scripts/check-report.sh" "$tmp/cmprc/report.html" && ok || bad "report.html with the comparison does not render"
+fi
+
 # 2. Another site, heading and seed through `dgpos simulate` + `dgpos run`.
 "$DGPOS" simulate -q --set seed=11 --set site.lat_deg=46.5 --set site.lon_deg=7.4 --set strips.heading_deg=0 \
   --out "$tmp/alps" > /dev/null 2>&1 && ok || bad "simulate with --set"
-"$DGPOS" run -q "$tmp/alps/mission.yaml" --out "$tmp/alps-out" > "$tmp/alps.txt" 2>&1 && ok || { bad "run alps"; cat "$tmp/alps.txt"; }
+# The demo's processing (dgpos demo sets these two): with the thesis-level flight vibration
+# an unfiltered run has ~95" heading error (docs/thesis-reproduction.md), and the attitude
+# delay scan is ill-conditioned on the turbulence-free strips.
+"$DGPOS" run -q "$tmp/alps/mission.yaml" --set processing.prefilter=ls+denoise --set processing.delay_from=positions \
+  --out "$tmp/alps-out" > "$tmp/alps.txt" 2>&1 && ok || { bad "run alps"; cat "$tmp/alps.txt"; }
 $py - "$tmp/alps-out/summary.json" <<'PY' && ok || bad "alps accuracy"
 import json, sys
 s = json.load(open(sys.argv[1])); st = {x["name"]: x["figures"] for x in s["stages"]}
