@@ -51,6 +51,13 @@ struct MissionConfig {
   /// iono (auto|off|estimate); defaults of gnss::RtkOptions.
   gnss::RtkOptions rtk;
 
+  // Report.
+  /// `report.compare`: also run the prefilter comparison (dgpos compare, thesis Table 3.2)
+  /// and show its table in report.html (writes compare.csv and compare.html): true (every
+  /// method) or a list of methods.
+  bool report_compare = false;
+  std::vector<std::string> report_compare_methods;  ///< empty: all
+
   /// Where each key came from, for error messages.
   std::string path;
 
