@@ -16,7 +16,7 @@ struct Opts {
   std::string rover, base, out, mode = "kinematic", direction = "combined", base_xyz, exclude, iono = "auto";
   std::vector<std::string> nav;
   double elevation_mask_deg = 10.0, ratio = 3.0, code_sigma = 0.3, phase_sigma = 0.003;
-  double iono_prior = 1.5, tropo_prior = 0.3, success = 0.999;
+  double iono_prior = 1.5, tropo_prior = 0.3, tropo_noise = 1e-8, success = 0.999;
   bool no_l2 = false, no_hold = false;
   int hold_after = 1;
 };
@@ -46,7 +46,8 @@ DGPOS_COMMAND("rtk", "DD carrier-phase (RTK) positioning of a rover against a ba
   sub.add_flag("--no-l2", o->no_l2, "Use L1 only");
   sub.add_option("--iono", o->iono, "off|estimate|auto: differential ionosphere states and long-baseline ambiguity resolution (default auto: on above a 20-km baseline)");
   sub.add_option("--iono-prior", o->iono_prior, "Long baselines: SD ionosphere prior [ppm of baseline, / sin el] (default 1.5)");
-  sub.add_option("--tropo-prior", o->tropo_prior, "Long baselines: SD troposphere prior [ppm, / sin el]; 0 = no troposphere states (default 0.3)");
+  sub.add_option("--tropo-prior", o->tropo_prior, "Long baselines: relative zenith troposphere prior [ppm of baseline]; 0 = no troposphere state (default 0.3)");
+  sub.add_option("--tropo-noise", o->tropo_noise, "Long baselines: relative zenith troposphere random walk [m^2/s] (default 1e-8)");
   sub.add_option("--success-rate", o->success, "Long baselines: bootstrapped success-rate bound of a partial fix (default 0.999)");
   sub.add_flag("--no-hold", o->no_hold, "Disable fix-and-hold");
   sub.add_option("--hold-after", o->hold_after, "Hold only after N consecutive fixed epochs (default 1)");
@@ -78,6 +79,7 @@ DGPOS_COMMAND("rtk", "DD carrier-phase (RTK) positioning of a rover against a ba
     opt.hold_after_epochs = o->hold_after;
     opt.iono_prior_ppm = o->iono_prior;
     opt.tropo_prior_ppm = o->tropo_prior;
+    opt.tropo_process_noise_m2ps = o->tropo_noise;
     opt.min_success_rate = o->success;
     if (!o->exclude.empty()) {
       std::stringstream ss(o->exclude);

@@ -64,6 +64,9 @@ bool Apply(const std::string& kv, dgpos::sim::GnssSimOptions* o, std::string* wh
   else if (k == "multipath_tau_s") o->multipath_tau_s = x;
   else if (k == "iono_ppm") o->iono_ppm = x;
   else if (k == "tropo_ppm") o->tropo_ppm = x;
+  else if (k == "tropo_tau_s") o->tropo_tau_s = x;
+  else if (k == "tropo_gradient_ppm") o->tropo_gradient_ppm = x;
+  else if (k == "tropo_sat_ppm") o->tropo_sat_ppm = x;
   else if (k == "slip_rate_per_hour") o->slip_rate_per_hour = x;
   else if (k == "loss_of_lock_rate_per_hour") o->loss_of_lock_rate_per_hour = x;
   else if (k == "receiver_clock_drift") o->receiver_clock_drift = x;
@@ -86,7 +89,7 @@ DGPOS_COMMAND("simulate-gnss", "Simulate base and rover GPS L1/L2 RINEX 3 observ
   sub.add_option("--set", o->set,
                  "key=value: interval_s, elevation_mask_deg, exclude=G05,G12, max_sats, code_sigma_m, phase_sigma_m, "
                  "doppler_sigma_hz, multipath_code_m, multipath_phase_m, multipath_tau_s, iono_ppm, tropo_ppm, "
-                 "slip_rate_per_hour, loss_of_lock_rate_per_hour, receiver_clock_drift");
+                 "tropo_tau_s, tropo_gradient_ppm, tropo_sat_ppm, slip_rate_per_hour, loss_of_lock_rate_per_hour, receiver_clock_drift");
   sub.add_option("--seed", o->seed, "Random seed (default 1)");
   sub.add_option("--out", o->out, "Output folder (base.obs, rover.obs)")->required();
   return dgpos::cli::Runner([o]() {

@@ -7,7 +7,8 @@ TRUTH.csv is a dgpos trajectory (IMU centre, roll/pitch/heading of FRD w.r.t. NE
 antenna truth is r_IMU + C_e_n C_n_f l_frd with the lever arm given IMU -> antenna in body
 RFU (dgpos simulate: gnss.lever_arm_m, default 0,0.5,1.6), linearly interpolated at the .pos
 time. Prints epochs, fixed %, fixed 3-D RMS / max and the wrong-fix count (fixed epochs whose
-3-D error exceeds --bad, default 0.05 m), float RMS."""
+3-D error exceeds --bad, default 0.05 m) with its runs (longest run of consecutive wrong
+fixed epochs), float RMS."""
 import sys, math, calendar, argparse
 import numpy as np
 
@@ -86,6 +87,23 @@ def main():
     print(f"  all epochs: mean E N U {100 * enu[:, 0].mean():.1f} {100 * enu[:, 1].mean():.1f} {100 * enu[:, 2].mean():.1f} cm,"
           f" RMS {100 * np.sqrt((enu[:, 0] ** 2).mean()):.1f} {100 * np.sqrt((enu[:, 1] ** 2).mean()):.1f}"
           f" {100 * np.sqrt((enu[:, 2] ** 2).mean()):.1f} cm")
+    if nf:
+        # Runs of consecutive fixed epochs beyond --bad: a held wrong integer is a long run of a
+        # constant decimetre offset; excursions are short.
+        bad = fx & (err > g.bad)
+        runs, cur = [], 0
+        for b in bad:
+            if b:
+                cur += 1
+            elif cur:
+                runs.append(cur)
+                cur = 0
+        if cur:
+            runs.append(cur)
+        print(f"  wrong-fix runs {len(runs)}, longest {max(runs) if runs else 0} epochs;"
+              f" fixed U mean {100 * enu[fx, 2].mean():.1f} cm, fixed E N U RMS"
+              f" {100 * np.sqrt((enu[fx, 0] ** 2).mean()):.1f} {100 * np.sqrt((enu[fx, 1] ** 2).mean()):.1f}"
+              f" {100 * np.sqrt((enu[fx, 2] ** 2).mean()):.1f} cm")
     if g.series:
         for i in range(0, len(t), g.series):
             print(f"  t {t[i]:.0f} q {q[i]} err {100 * err[i]:.1f} cm")

@@ -1,6 +1,7 @@
 // Saastamoinen troposphere and Klobuchar ionosphere (docs/gnss.md §3).
 #include "dgpos/gnss/atmosphere.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "dgpos/core/units.hpp"
@@ -41,6 +42,26 @@ double KlobucharDelay(const KlobucharParams& p, GpsTime t, double lat, double lo
   const double x = kTwoPi * (tl - 50400.0) / per;
   const double delay_s = std::abs(x) < 1.57 ? F * (5e-9 + amp * (1.0 - x * x / 2.0 + x * x * x * x / 24.0)) : F * 5e-9;
   return kSpeedOfLight * delay_s;
+}
+
+double NiellWetMapping(double lat, double el) {
+  // Niell (1996), Table 3 (wet): a, b, c at |lat| = 15, 30, 45, 60, 75 deg.
+  static constexpr double kA[5] = {5.8021897e-4, 5.6794847e-4, 5.8118019e-4, 5.9727542e-4, 6.1641693e-4};
+  static constexpr double kB[5] = {1.4275268e-3, 1.5138625e-3, 1.4572752e-3, 1.5007428e-3, 1.7599082e-3};
+  static constexpr double kC[5] = {4.3472961e-2, 4.6729510e-2, 4.3908931e-2, 4.4626982e-2, 5.4736038e-2};
+  const double u = std::min(4.0, std::max(0.0, (std::abs(lat) / kDeg - 15.0) / 15.0));
+  const int i = std::min(3, static_cast<int>(u));
+  const double w = u - i;
+  const double a = kA[i] + w * (kA[i + 1] - kA[i]);
+  const double b = kB[i] + w * (kB[i + 1] - kB[i]);
+  const double c = kC[i] + w * (kC[i + 1] - kC[i]);
+  const double s = std::sin(std::max(el, 1.0 * kDeg));
+  return (1.0 + a / (1.0 + b / (1.0 + c))) / (s + a / (s + b / (s + c)));
+}
+
+double GradientMapping(double el) {
+  const double e = std::max(el, 1.0 * kDeg);
+  return 1.0 / (std::sin(e) * std::tan(e) + 0.0032);
 }
 
 }  // namespace dgpos::gnss

@@ -71,6 +71,36 @@ TEST(Troposphere, SaastamoinenZenithAndMapping) {
   EXPECT_EQ(SaastamoinenDelay(45.0 * kDeg, 0.0, -0.1), 0.0);
 }
 
+TEST(Troposphere, NiellWetMappingLimits) {
+  // Zenith: exactly 1 (the numerator normalises the continued fraction); above 20 deg the
+  // wet mapping is 1/sin(el) within 1 % (a flat-Earth atmosphere); lower it falls below
+  // 1/sin(el) (Earth curvature) and decreases monotonically with elevation.
+  for (double lat : {0.0, 30.0, 51.1, 80.0}) {
+    EXPECT_NEAR(NiellWetMapping(lat * kDeg, kPi / 2), 1.0, 1e-12);
+    double prev = 1e9;
+    for (double el = 3.0; el <= 90.0; el += 1.0) {
+      const double m = NiellWetMapping(lat * kDeg, el * kDeg);
+      EXPECT_LT(m, prev);
+      prev = m;
+      if (el >= 20.0) {
+        EXPECT_NEAR(m * std::sin(el * kDeg), 1.0, 0.01) << el;
+      }
+      if (el <= 10.0) {
+        EXPECT_LT(m * std::sin(el * kDeg), 0.995) << el;
+      }
+    }
+  }
+  // Symmetric in latitude; interpolated between the tabulated 45 and 60 deg rows.
+  EXPECT_EQ(NiellWetMapping(-51.1 * kDeg, 0.2), NiellWetMapping(51.1 * kDeg, 0.2));
+  const double m45 = NiellWetMapping(45 * kDeg, 0.2), m60 = NiellWetMapping(60 * kDeg, 0.2);
+  const double m51 = NiellWetMapping(51.1 * kDeg, 0.2);
+  EXPECT_GE(m51, std::min(m45, m60));
+  EXPECT_LE(m51, std::max(m45, m60));
+  // Gradient mapping: cot(el)/sin(el)-like, 1/(sin tan + 0.0032).
+  EXPECT_NEAR(GradientMapping(45 * kDeg), 1.0 / (std::sqrt(0.5) + 0.0032), 1e-12);
+  EXPECT_LT(GradientMapping(kPi / 2), 1e-6);
+}
+
 TEST(Ionosphere, KlobucharNightValueIsFiveNanoseconds) {
   KlobucharParams p;
   p.valid = true;

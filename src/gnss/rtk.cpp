@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 
 #include "dgpos/core/units.hpp"
+#include "dgpos/gnss/atmosphere.hpp"
 #include "dgpos/geodesy/wgs84.hpp"
 #include "dgpos/gnss/lambda.hpp"
 
@@ -97,6 +98,9 @@ RtkEpochResult RtkFilter::Update(const ObsEpoch& rover, const ObsEpoch& base, co
   }
 
   DdEpoch dd = DdEpoch::Build(rover, base, nav, r_base_e, opt_.dd);
+  base_lat_rad_ = geodesy::GeodeticFromEcef(r_base_e).lat;
+  dd_elev_.clear();
+  for (const auto& s : dd.sats()) dd_elev_.push_back(s.elevation_rad);
   res.num_sats = static_cast<int>(dd.sats().size());
   for (const auto& s : dd.sats()) res.sat_geometry.push_back({s.sat, s.azimuth_rad, s.elevation_rad});
   // Slip flags per SD ambiguity (either receiver).
@@ -233,11 +237,12 @@ void RtkFilter::Innovations(const DdLinearization& lin, const Eigen::VectorXd& x
       v(k) -= sign * (x(is) - x(ir));
     }
     if (estimate_iono_ && opt_.tropo_prior_ppm > 0.0) {
-      // Residual slant troposphere (non-dispersive: code and phase alike).
-      const int is = StateIndex(AmbKey{r.amb_sat.sat, kTropoFreq}), ir = StateIndex(AmbKey{r.amb_ref.sat, kTropoFreq});
-      H(k, is) += 1.0;
-      H(k, ir) -= 1.0;
-      v(k) -= x(is) - x(ir);
+      // Relative zenith troposphere ΔZ (non-dispersive: code and phase alike), mapped by the
+      // Niell wet mapping: ∂DD/∂ΔZ = m(el_s) − m(el_ref) (elevations at the base).
+      const int iz = StateIndex(kZenithTropoKey);
+      const double dm = NiellWetMapping(base_lat_rad_, dd_elev_[r.sat_index]) - NiellWetMapping(base_lat_rad_, dd_elev_[r.ref_index]);
+      H(k, iz) += dm;
+      v(k) -= dm * x(iz);
     }
     if (!r.is_phase) continue;
     const int i = StateIndex(r.amb_sat), j = StateIndex(r.amb_ref);
@@ -256,11 +261,11 @@ void RtkFilter::AddIonoStates(const DdEpoch& dd, double baseline_m, GpsTime t) {
     const AmbKey k{s.sat, kIonoFreq};
     if (StateIndex(k) < 0) AddOrResetAmbiguity(k, 0.0, std::max(0.005, opt_.iono_prior_ppm * 1e-6 * baseline_m) * m);
     amb_.Touch(k, t);
-    if (opt_.tropo_prior_ppm > 0.0) {
-      const AmbKey kt{s.sat, kTropoFreq};
-      if (StateIndex(kt) < 0) AddOrResetAmbiguity(kt, 0.0, std::max(0.002, opt_.tropo_prior_ppm * 1e-6 * baseline_m) * m);
-      amb_.Touch(kt, t);
-    }
+  }
+  if (opt_.tropo_prior_ppm > 0.0) {
+    if (StateIndex(kZenithTropoKey) < 0)
+      AddOrResetAmbiguity(kZenithTropoKey, 0.0, std::max(0.002, opt_.tropo_prior_ppm * 1e-6 * baseline_m));
+    amb_.Touch(kZenithTropoKey, t);
   }
 }
 

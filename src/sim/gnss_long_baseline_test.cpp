@@ -130,10 +130,33 @@ TEST_F(LongBaseline, IonosphereOnlyFixesWithoutWrongFixes) {
   EXPECT_LT(s.rms_fixed, 0.03);
 }
 
-// The demo's atmosphere (1 ppm ionosphere, 0.2 ppm troposphere per satellite): with the
-// default troposphere states the L1 ambiguities stay float rather than fix wrongly.
-TEST_F(LongBaseline, ResidualTroposphereGivesNoWrongFix) {
+// The demo's atmosphere (1 ppm ionosphere, 0.2 ppm relative zenith troposphere mapped by the
+// Niell wet function, Gauss–Markov 1 h): with the default relative zenith troposphere state
+// the L1 ambiguities fix (combined: a majority of the epochs) and none is wrong.
+TEST_F(LongBaseline, ZenithTroposphereFixesWithoutWrongFixes) {
   Simulate(1.0, 0.2, 12);
+  const Score s = Evaluate(Run(gnss::RtkOptions{}), tr_);
+  RecordProperty("fixed_permille", 1000 * s.fixed / std::max(1, s.epochs));
+  RecordProperty("rms_fixed_mm", static_cast<int>(1000 * s.rms_fixed));
+  EXPECT_GE(s.epochs, 1490);
+  EXPECT_GE(s.fixed, s.epochs / 2);
+  EXPECT_EQ(s.wrong, 0);
+  EXPECT_LT(s.rms_fixed, 0.03);
+}
+
+// The former simulator model (an independent 0.2 ppm slant bias per satellite, no common
+// zenith part) is not what the zenith state describes: it must not produce wrong fixes
+// (it stays float, or fixes correctly).
+TEST_F(LongBaseline, PerSatelliteTroposphereGivesNoWrongFix) {
+  t0_ = GpsTime::FromWeekSow(1590, 345600.0 + 3600.0);
+  nav_ = Constellation(t0_);
+  tr_ = FarCircle(t0_, kSeconds);
+  GnssSimOptions o;
+  o.tropo_ppm = 0.0;
+  o.tropo_sat_ppm = 0.2;
+  auto out = SimulateGnssObservations(tr_, nav_, {kLat0, kLon0, kH0}, o, 12);
+  ASSERT_TRUE(out.ok());
+  obs_ = out.value();
   const Score s = Evaluate(Run(gnss::RtkOptions{}), tr_);
   RecordProperty("fixed_permille", 1000 * s.fixed / std::max(1, s.epochs));
   EXPECT_GE(s.epochs, 1490);

@@ -47,7 +47,9 @@ bool GnssSimOptions::Validate(std::string* why) const {
   if (!(elevation_mask_rad >= 0.0 && elevation_mask_rad < kPi / 2)) return fail("elevation mask must be in [0, 90) deg");
   if (!(code_sigma_m >= 0 && phase_sigma_m >= 0 && doppler_sigma_hz >= 0)) return fail("noise sigmas must be >= 0");
   if (!(multipath_code_m >= 0 && multipath_phase_m >= 0 && multipath_tau_s > 0)) return fail("multipath must be >= 0, tau > 0");
-  if (!(iono_ppm >= 0 && tropo_ppm >= 0)) return fail("iono/tropo ppm must be >= 0");
+  if (!(iono_ppm >= 0 && tropo_ppm >= 0 && tropo_gradient_ppm >= 0 && tropo_sat_ppm >= 0))
+    return fail("iono/tropo ppm must be >= 0");
+  if (!(tropo_tau_s > 0)) return fail("tropo_tau_s must be > 0");
   if (!(slip_rate_per_hour >= 0 && loss_of_lock_rate_per_hour >= 0)) return fail("slip rates must be >= 0");
   if (max_sats < 0) return fail("max_sats must be >= 0");
   if (phase_sigma_m > 0.05) return fail("phase sigma above 5 cm is not a carrier phase");
@@ -91,6 +93,16 @@ Result<GnssSimOutput> SimulateGnssObservations(const Trajectory& truth, const gn
     if (it == atmo.end()) it = atmo.emplace(s, std::make_pair(gauss(rng), gauss(rng))).first;
     return it->second;
   };
+  // Relative zenith wet delay and gradients: unit-variance Gauss–Markov ζ_Z, ζ_N, ζ_E from
+  // their own generator (seed XOR 0x74726f706f, "tropo"), so the other draws do not move.
+  // (A distribution object of its own too: std::normal_distribution caches a second draw.)
+  std::mt19937_64 rng_tropo(seed ^ 0x74726f706fULL);
+  std::normal_distribution<double> gauss_tropo(0.0, 1.0);
+  double zeta[3];
+  for (double& z : zeta) z = gauss_tropo(rng_tropo);
+  const double a_tr = std::exp(-opt.interval_s / opt.tropo_tau_s);
+  const double b_tr = std::sqrt(1.0 - a_tr * a_tr);
+  bool first_epoch = true;
   Receiver rx[2];
   rx[0].clock0_s = 2.0e-7;
   rx[0].drift = -0.5 * opt.receiver_clock_drift;
@@ -138,6 +150,12 @@ Result<GnssSimOutput> SimulateGnssObservations(const Trajectory& truth, const gn
     if (!ok) continue;
     if (out.rover.epochs.empty()) out.rover.header.approx_r_e = r_rx_e[1];
     const double baseline_m = (r_rx_e[1] - r_rx_e[0]).norm();
+    if (!first_epoch)
+      for (double& z : zeta) z = a_tr * z + b_tr * gauss_tropo(rng_tropo);
+    first_epoch = false;
+    const double dz_m = opt.tropo_ppm * 1e-6 * baseline_m * zeta[0];
+    const double gn_m = opt.tropo_gradient_ppm * 1e-6 * baseline_m * zeta[1];
+    const double ge_m = opt.tropo_gradient_ppm * 1e-6 * baseline_m * zeta[2];
     gnss::ObsEpoch ep[2];
     struct Cand {
       SatId sat;
@@ -208,7 +226,9 @@ Result<GnssSimOutput> SimulateGnssObservations(const Trajectory& truth, const gn
         double trop = gnss::SaastamoinenDelay(g.lat, g.h, el);
         if (k == 1) {
           iono1 += opt.iono_ppm * 1e-6 * baseline_m * az.first / sin_el;
-          trop += opt.tropo_ppm * 1e-6 * baseline_m * az.second / sin_el;
+          trop += dz_m * gnss::NiellWetMapping(g.lat, el) +
+                  gnss::GradientMapping(el) * (gn_m * std::cos(geo.azimuth_rad) + ge_m * std::sin(geo.azimuth_rad)) +
+                  opt.tropo_sat_ppm * 1e-6 * baseline_m * az.second / sin_el;
         }
         const double dts = gnss::SatelliteClock(*eph, t_true[k] - SecondsToNs(tau));
         const double common = geo.range_m + kSpeedOfLight * (clk[k] - dts) + trop;

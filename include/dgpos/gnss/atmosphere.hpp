@@ -19,4 +19,14 @@ double SaastamoinenDelay(double lat, double h_m, double el);
 /// Returns 0 when `p.valid` is false.
 double KlobucharDelay(const KlobucharParams& p, GpsTime t, double lat, double lon, double az, double el);
 
+/// Niell (1996) wet mapping function m_w(el) at geodetic latitude `lat` [rad] (coefficients
+/// tabulated at 15, 30, 45, 60, 75 deg, linearly interpolated, constant beyond): the
+/// continued fraction (1 + a/(1 + b/(1 + c))) / (sin el + a/(sin el + b/(sin el + c))).
+/// m_w(90 deg) = 1; ~1/sin(el) above 20 deg. Elevations below 1 deg are clamped to 1 deg.
+double NiellWetMapping(double lat, double el);
+
+/// Chen & Herring (1997) gradient mapping 1 / (sin el tan el + 0.0032): the slant delay of
+/// horizontal gradients G_N, G_E [m] is m_g(el) (G_N cos az + G_E sin az). Clamped at 1 deg.
+double GradientMapping(double el);
+
 }  // namespace dgpos::gnss

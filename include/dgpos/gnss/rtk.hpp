@@ -47,10 +47,11 @@ struct RtkOptions {
   double iono_auto_baseline_m = 20e3;  ///< kAuto threshold (the plain model still fixes at 15 km)
   double iono_prior_ppm = 1.5;        ///< prior SD iono sigma: ppm × baseline / sin(el)
   double iono_process_noise_m2ps = 1e-7;  ///< SD iono random walk [m²/s]
-  /// Residual slant troposphere per satellite (SD state, code and phase alike) with prior
-  /// sigma ppm × baseline / sin(el), with the ionosphere states; 0 = no troposphere states.
+  /// Residual troposphere: one relative zenith delay state ΔZ (rover − base, code and phase
+  /// alike, DD partial m_w(el_s) − m_w(el_ref), Niell wet mapping) with prior sigma
+  /// max(2 mm, ppm × baseline), with the ionosphere states; 0 = no troposphere state.
   double tropo_prior_ppm = 0.3;
-  double tropo_process_noise_m2ps = 1e-8;  ///< SD troposphere random walk [m²/s]
+  double tropo_process_noise_m2ps = 1e-8;  ///< relative zenith delay random walk [m²/s] (RTKLIB: 1e-4 m/√s)
   // Long-baseline ambiguity resolution (iono states on): wide lane, then L1, each by partial
   // fixing (FixPartialAmbiguities), validated, held only after consecutive consistent fixes.
   double min_success_rate = 0.999;    ///< bootstrapped success-rate bound of a (partial) fix
@@ -153,7 +154,11 @@ class RtkFilter {
   /// ambiguity, ionosphere (kIonoFreq) or troposphere (kTropoFreq) of state 6 + i
   AmbiguityStates amb_{6};
   static constexpr int kIonoFreq = -1;
-  static constexpr int kTropoFreq = -2;   ///< residual slant troposphere state (long baselines)
+  static constexpr int kTropoFreq = -2;   ///< relative zenith troposphere state (long baselines)
+  /// The one ΔZ state (not a satellite's: PRN 0).
+  static constexpr AmbKey kZenithTropoKey{SatId{System::kGps, 0}, kTropoFreq};
+  double base_lat_rad_ = 0.0;              ///< for the mapping function
+  std::vector<double> dd_elev_;            ///< this epoch's DdEpoch::sats() elevations [rad]
   std::map<AmbKey, GpsTime> amb_since_;    ///< (re)initialisation time of each SD ambiguity
   std::map<std::pair<SatId, SatId>, std::pair<double, double>> last_fix_;  ///< (sat, ref) -> (N1, N_WL)
   bool initialised_ = false;

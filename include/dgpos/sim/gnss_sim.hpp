@@ -29,7 +29,18 @@ struct GnssSimOptions {
   double multipath_phase_m = 0.002;
   double multipath_tau_s = 60.0;
   double iono_ppm = 1.0;                    ///< residual DD L1 ionosphere [ppm of baseline]
-  double tropo_ppm = 0.2;                   ///< residual relative troposphere [ppm]
+  /// Residual relative troposphere after Saastamoinen at both receivers (docs/gnss.md §9):
+  /// the rover's relative zenith wet delay ΔZ(t) = tropo_ppm × 1e-6 × baseline(t) × ζ(t),
+  /// ζ a unit-variance first-order Gauss–Markov process (time constant `tropo_tau_s`),
+  /// mapped by the Niell wet mapping function of the rover's elevation.
+  double tropo_ppm = 0.2;
+  double tropo_tau_s = 3600.0;              ///< correlation time of ζ(t) [s]
+  /// Relative horizontal gradients G_N, G_E = tropo_gradient_ppm × 1e-6 × baseline × ζ_N,E(t)
+  /// (same Gauss–Markov model), slant m_g(el) (G_N cos az + G_E sin az); 0 = none.
+  double tropo_gradient_ppm = 0.0;
+  /// Independent per-satellite slant residual tropo_sat_ppm × baseline × N(0,1) / sin el (the
+  /// model before the zenith delay; `tropo_ppm=0 tropo_sat_ppm=0.2` reproduces it); 0 = none.
+  double tropo_sat_ppm = 0.0;
   double slip_rate_per_hour = 0.0;          ///< per satellite and frequency
   double loss_of_lock_rate_per_hour = 0.0;  ///< per satellite (both frequencies, 5-30 s)
   Eigen::Vector3d l_ba_b_frd = Eigen::Vector3d::Zero();  ///< lever arm IMU->antenna, FRD [m]
