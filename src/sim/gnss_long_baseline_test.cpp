@@ -10,29 +10,10 @@
 #include "dgpos/geodesy/wgs84.hpp"
 #include "dgpos/gnss/rtk.hpp"
 #include "dgpos/sim/gnss_sim.hpp"
+#include "synthetic_constellation_test_util.hpp"
 
 namespace dgpos::sim {
 namespace {
-
-// 24 satellites, 6 planes at 55 deg, circular orbits, perfect clocks (no files needed).
-gnss::NavData Constellation(GpsTime toe) {
-  gnss::NavData nav;
-  int prn = 1;
-  for (int p = 0; p < 6; ++p)
-    for (int k = 0; k < 4; ++k) {
-      gnss::Ephemeris e;
-      e.sat = gnss::SatId{gnss::System::kGps, prn++};
-      e.toe = e.toc = toe;
-      e.sqrt_a = 5153.7;
-      e.i0 = 55.0 * kDeg;
-      e.omega0 = p * 60.0 * kDeg;
-      e.m0 = (k * 90.0 + p * 15.0) * kDeg;
-      e.fit_interval_h = 4.0;
-      e.sv_accuracy_m = 2.0;
-      nav.eph.push_back(e);
-    }
-  return nav;
-}
 
 constexpr double kLat0 = 50.9 * kDeg, kLon0 = 6.46 * kDeg, kH0 = 150.0;
 
@@ -84,7 +65,7 @@ class LongBaseline : public ::testing::Test {
   static constexpr double kSeconds = 1500.0;  // 25 min at 1 Hz
   void Simulate(double iono_ppm, double tropo_ppm, uint64_t seed, double seconds = kSeconds) {
     t0_ = GpsTime::FromWeekSow(1590, 345600.0 + 3600.0);
-    nav_ = Constellation(t0_);
+    nav_ = testing::SyntheticConstellation(t0_);
     tr_ = FarCircle(t0_, seconds);
     GnssSimOptions o;
     o.iono_ppm = iono_ppm;
@@ -163,7 +144,7 @@ TEST_F(LongBaseline, ZenithTroposphereFixesWithoutWrongFixes) {
 // (it stays float, or fixes correctly).
 TEST_F(LongBaseline, PerSatelliteTroposphereGivesNoWrongFix) {
   t0_ = GpsTime::FromWeekSow(1590, 345600.0 + 3600.0);
-  nav_ = Constellation(t0_);
+  nav_ = testing::SyntheticConstellation(t0_);
   tr_ = FarCircle(t0_, kSeconds);
   GnssSimOptions o;
   o.tropo_ppm = 0.0;

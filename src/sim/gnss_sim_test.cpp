@@ -10,29 +10,10 @@
 
 #include "dgpos/core/units.hpp"
 #include "dgpos/gnss/rtk.hpp"
+#include "synthetic_constellation_test_util.hpp"
 
 namespace dgpos::sim {
 namespace {
-
-// 24 satellites, 6 planes at 55 deg, circular orbits, perfect clocks (IS-GPS-200 fields).
-gnss::NavData SyntheticConstellation(GpsTime toe) {
-  gnss::NavData nav;
-  int prn = 1;
-  for (int p = 0; p < 6; ++p)
-    for (int k = 0; k < 4; ++k) {
-      gnss::Ephemeris e;
-      e.sat = gnss::SatId{gnss::System::kGps, prn++};
-      e.toe = e.toc = toe;
-      e.sqrt_a = 5153.7;
-      e.i0 = 55.0 * kDeg;
-      e.omega0 = p * 60.0 * kDeg;
-      e.m0 = (k * 90.0 + p * 15.0) * kDeg;
-      e.fit_interval_h = 4.0;
-      e.sv_accuracy_m = 2.0;
-      nav.eph.push_back(e);
-    }
-  return nav;
-}
 
 constexpr double kLat0 = 51.08 * kDeg, kLon0 = -114.13 * kDeg, kH0 = 1100.0;
 
@@ -58,7 +39,7 @@ Trajectory Circle(GpsTime t0, double seconds) {
 
 TEST(GnssSim, ObservablesMatchGeometryAndNoise) {
   const GpsTime t0 = GpsTime::FromWeekSow(1590, 345600.0 + 3600.0);
-  const auto nav = SyntheticConstellation(t0);
+  const auto nav = testing::SyntheticConstellation(t0);
   GnssSimOptions o;
   o.multipath_code_m = 0.0;
   o.multipath_phase_m = 0.0;
@@ -100,7 +81,7 @@ TEST(GnssSim, ObservablesMatchGeometryAndNoise) {
 
 TEST(GnssSim, RtkClosesOnShortBaseline) {
   const GpsTime t0 = GpsTime::FromWeekSow(1590, 345600.0 + 3600.0);
-  const auto nav = SyntheticConstellation(t0);
+  const auto nav = testing::SyntheticConstellation(t0);
   GnssSimOptions o;
   o.l_ba_b_frd = Eigen::Vector3d(0.0, 0.0, -1.5);  // antenna 1.5 m above the IMU (C_l_b = I)
   o.slip_rate_per_hour = 2.0;
