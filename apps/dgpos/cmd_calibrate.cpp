@@ -68,6 +68,14 @@ DGPOS_COMMAND("calibrate", "Boresight (eq. 6.1) and camera delay (scan, Fig. 6.5
       auto r = photo::CalibrateDelay(traj, ref.value(), d);
       if (!r.ok()) throw DataError(r.error());
       rep.delay = r.value();
+      if (!rep.delay.observable) {
+        spdlog::warn("calibrate: the camera delay is not observable from the attitude ({}); keeping the nominal {:.1f} ms of {}",
+                     rep.delay.unobservable_why, cam.delay_s * 1e3, o->camera);
+        auto b = photo::CalibrateBoresight(traj, ref.value(), cam.delay_s, d.boresight);
+        if (!b.ok()) throw DataError(b.error());
+        rep.delay.delay_s = cam.delay_s;
+        rep.delay.boresight = b.value();
+      }
     }
     photo::Camera cal = cam;
     cal.delay_s = rep.delay.delay_s;
@@ -75,7 +83,8 @@ DGPOS_COMMAND("calibrate", "Boresight (eq. 6.1) and camera delay (scan, Fig. 6.5
     rep.lever_arm = photo::CheckLeverArm(traj, ref.value(), cal).value();
     io::WriteCalibJson(o->out, rep).value();
     const auto& b = rep.delay.boresight;
-    std::printf("delay_s        %.6f  (sigma %.6f)\n", rep.delay.delay_s, rep.delay.sigma_s);
+    std::printf("delay_s        %.6f  (sigma %.6f%s)\n", rep.delay.delay_s, rep.delay.sigma_s,
+                o->no_delay ? "" : (rep.delay.observable ? "" : "; NOT observable, nominal kept"));
     std::printf("boresight_deg  %.6f %.6f %.6f  (std %.2f %.2f %.2f arcsec per image; mean %.2f %.2f %.2f arcsec)\n",
                 b.boresight.omega / kDeg, b.boresight.phi / kDeg, b.boresight.kappa / kDeg, b.std_rad.x() / kArcsec,
                 b.std_rad.y() / kArcsec, b.std_rad.z() / kArcsec, b.sigma_mean_rad.x() / kArcsec,

@@ -539,6 +539,10 @@ Result<bool> WriteCalibJson(const std::string& path, const CalibrationReport& r)
   json j;
   j["delay_s"] = r.delay.delay_s;
   j["delay_sigma_s"] = r.delay.sigma_s;
+  // Whether the attitude scan (thesis Fig. 6.5) determined the delay (docs/photo.md §4.2).
+  j["delay_attitude_observable"] = r.delay.observable;
+  if (!r.delay.observable) j["delay_attitude_unobservable_why"] = r.delay.unobservable_why;
+  j["attitude_rate_rms_deg_s"] = r.delay.rate_rms_radps / kDeg;
   j["boresight_deg"] = json::array({b.boresight.omega / kDeg, b.boresight.phi / kDeg, b.boresight.kappa / kDeg});
   j["boresight_std_deg"] = deg3(b.std_rad);
   j["boresight_sigma_mean_deg"] = deg3(b.sigma_mean_rad);

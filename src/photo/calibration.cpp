@@ -3,6 +3,8 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <functional>
 #include <map>
 #include <set>
 
@@ -30,6 +32,10 @@ bool DelayOptions::Validate(std::string* why) const {
   }
   if (!(tolerance_s > 0.0 && tolerance_s < step_s)) {
     if (why) *why = "delay tolerance must be in (0, step)";
+    return false;
+  }
+  if (!(max_sigma_s > 0.0) || !(cost_window_s >= 0.0 && cost_window_s <= 2.0)) {
+    if (why) *why = "delay max_sigma must be > 0 and the cost window in [0, 2] s";
     return false;
   }
   return boresight.Validate(why);
@@ -201,56 +207,130 @@ Result<DelayResult> CalibrateDelay(const Trajectory& traj, const std::vector<Ref
   if (traj.records.empty()) return Error{"", 0, "trajectory", "empty trajectory"};
   for (int i : CentralImages(ref, opts.boresight.central_fraction)) {
     const GpsTime t = ref[i].event.t;
-    if (t + SecondsToNs(opts.min_s) >= traj.records.front().t && t + SecondsToNs(opts.max_s) <= traj.records.back().t)
+    const double w = 0.5 * opts.cost_window_s + opts.step_s;  // window plus the refinement's reach
+    if (t + SecondsToNs(opts.min_s - w) >= traj.records.front().t && t + SecondsToNs(opts.max_s + w) <= traj.records.back().t)
       idx.push_back(i);
   }
   if (static_cast<int>(idx.size()) < opts.boresight.min_images)
     return Error{"", 0, "reference", "too few central reference images inside the trajectory for the delay scan"};
   DelayResult out;
   const int n = static_cast<int>(std::floor((opts.max_s - opts.min_s) / opts.step_s + 1e-9)) + 1;
-  int best = -1;
-  std::vector<char> best_use;
-  for (int k = 0; k < n; ++k) {
-    const double d = opts.min_s + k * opts.step_s;
-    auto C = PerImageBoresight(traj, ref, idx, d);
-    if (!C.ok()) return C.error();
-    const std::vector<char> use = RobustInliers(C.value(), opts.boresight);
-    const Fit f = FitFixed(C.value(), use);
-    out.scan_delay_s.push_back(d);
-    out.scan_cost_rad2.push_back(f.std.squaredNorm());
-    if (best < 0 || out.scan_cost_rad2.back() < out.scan_cost_rad2[best]) best = k, best_use = use;
-  }
-  // Refinement with the inlier set of the scan minimum (a smooth function of Δ).
-  auto cost = [&](double d) -> double {
-    auto C = PerImageBoresight(traj, ref, idx, d);
-    if (!C.ok()) return 1e300;
-    return FitFixed(C.value(), best_use).std.squaredNorm();
-  };
-  double a = std::max(opts.min_s, out.scan_delay_s[best] - opts.step_s);
-  double b = std::min(opts.max_s, out.scan_delay_s[best] + opts.step_s);
-  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-  double x1 = b - g * (b - a), x2 = a + g * (b - a);
-  double f1 = cost(x1), f2 = cost(x2);
-  while (b - a > opts.tolerance_s) {
-    if (f1 < f2) {
-      b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a), f1 = cost(x1);
-    } else {
-      a = x1, x1 = x2, f1 = f2, x2 = a + g * (b - a), f2 = cost(x2);
+  // The cost is averaged over Δ + u, u uniform in ±cost_window/2 (2.5 ms apart): attitude
+  // errors at IMU frequencies (residual RLG dither at 9-30 Hz, vibration; 13" at 200 Hz on the
+  // default mission) make the raw cost a random function of Δ with minima a few ms wide that
+  // carry no delay information; the symmetric window removes them and keeps the minimum of a
+  // quadratic cost exactly (it only adds A·mean(u²)).
+  const int K = opts.cost_window_s > 0.0 ? 2 * static_cast<int>(std::ceil(0.5 * opts.cost_window_s / 0.0025)) + 1 : 1;
+  std::vector<double> u(K, 0.0);
+  for (int j = 0; j < K; ++j) u[j] = K > 1 ? opts.cost_window_s * (static_cast<double>(j) / (K - 1) - 0.5) : 0.0;
+  auto windowed = [&](double d, const std::vector<char>& use) -> Result<double> {
+    double c = 0.0;
+    for (double x : u) {
+      auto C = PerImageBoresight(traj, ref, idx, d + x);
+      if (!C.ok()) return C.error();
+      c += FitFixed(C.value(), use).std.squaredNorm() / K;
     }
+    return c;
+  };
+  auto node = [&](int k) { return opts.min_s + k * opts.step_s; };
+  // One inlier set for the whole scan: the cost of different sets is not comparable (a set
+  // with one more rejected image has a smaller scatter whatever Δ), so letting the set
+  // change along the scan put the minimum wherever the rejection happened to change.
+  // Start with the set at the node nearest the middle of the range, re-choose it at the
+  // scan minimum and rescan until it is stable.
+  int best = static_cast<int>(std::lround(0.5 * (n - 1)));
+  std::vector<char> use;
+  {
+    auto C = PerImageBoresight(traj, ref, idx, node(best));
+    if (!C.ok()) return C.error();
+    use = RobustInliers(C.value(), opts.boresight);
   }
-  out.delay_s = 0.5 * (a + b);
-  // Sigma from the curvature (docs/photo.md §4.3): cost = 3 s_n^2 + A (Δ - Δ0)^2,
-  // A = sum|ω_i - ω̄|^2 / (n - 1), var(Δ0) = s_n^2 / (A (n - 1)).
+  std::vector<std::vector<char>> seen{use};
+  for (int it = 0; it < 10; ++it) {
+    out.inlier_iterations = it + 1;
+    out.scan_delay_s.clear();
+    out.scan_cost_rad2.clear();
+    best = -1;
+    for (int k = 0; k < n; ++k) {
+      auto c = windowed(node(k), use);
+      if (!c.ok()) return c.error();
+      out.scan_delay_s.push_back(node(k));
+      out.scan_cost_rad2.push_back(c.value());
+      if (best < 0 || out.scan_cost_rad2.back() < out.scan_cost_rad2[best]) best = k;
+    }
+    auto C_best = PerImageBoresight(traj, ref, idx, node(best));
+    if (!C_best.ok()) return C_best.error();
+    const std::vector<char> nu = RobustInliers(C_best.value(), opts.boresight);
+    if (nu == use) break;
+    if (std::find(seen.begin(), seen.end(), nu) != seen.end()) break;  // a cycle: keep the scan done
+    use = nu;
+    seen.push_back(nu);
+  }
+  const std::vector<char>& best_use = use;
+  // Refinement with the frozen inlier set: golden-section search on the windowed cost within
+  // one step of the scan minimum, then on the raw cost (window 0) within one step of that:
+  // real attitude dynamics at high frequency (turbulence) sharpen the raw minimum, which is
+  // what makes the error-free case exact; dither-dominated fine structure can move it by at
+  // most one step, and then the sigma below (windowed) already says the delay is not known.
+  auto windowed_cost = [&](double d) -> double {
+    auto c = windowed(d, best_use);
+    return c.ok() ? c.value() : 1e300;
+  };
+  auto raw_cost = [&](double d) -> double {
+    auto C = PerImageBoresight(traj, ref, idx, d);
+    return C.ok() ? FitFixed(C.value(), best_use).std.squaredNorm() : 1e300;
+  };
+  auto golden = [&](const std::function<double(double)>& f, double a, double b) {
+    const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+    double x1 = b - g * (b - a), x2 = a + g * (b - a);
+    double f1 = f(x1), f2 = f(x2);
+    while (b - a > opts.tolerance_s) {
+      if (f1 < f2) {
+        b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a), f1 = f(x1);
+      } else {
+        a = x1, x1 = x2, f1 = f2, x2 = a + g * (b - a), f2 = f(x2);
+      }
+    }
+    return 0.5 * (a + b);
+  };
+  const double d_w = golden(windowed_cost, std::max(opts.min_s, out.scan_delay_s[best] - opts.step_s),
+                            std::min(opts.max_s, out.scan_delay_s[best] + opts.step_s));
+  out.delay_s = K > 1 ? golden(raw_cost, std::max(opts.min_s, d_w - opts.step_s), std::min(opts.max_s, d_w + opts.step_s)) : d_w;
+  // Sigma (docs/photo.md §4.3): cost = 3 s_n² + A (Δ - Δ0)², A = Σ|g_i - ḡ|²/(n - 1) with
+  // g_i = dρ_i/dΔ ≈ -ω_ib,i; var(Δ0) = s_n² / (A (n - 1)). A from the curvature of the
+  // windowed cost (attitude errors at IMU frequencies put a large spurious curvature into the
+  // raw one), s_n² = raw c_min / 3.
   const double h = std::max(opts.step_s, 1e-3);
-  const double c0 = cost(out.delay_s), cp = cost(out.delay_s + h), cm = cost(out.delay_s - h);
-  const double A = (cp + cm - 2.0 * c0) / (2.0 * h * h);
+  const double cw = windowed_cost(d_w), cp = windowed_cost(d_w + h), cm = windowed_cost(d_w - h);
+  const double A = (cp + cm - 2.0 * cw) / (2.0 * h * h);
+  const double c0 = std::max(raw_cost(out.delay_s), 0.0);
   int nu = 0;
-  for (char u : best_use) nu += u;
-  out.sigma_s = (A > 0.0 && nu > 1) ? std::sqrt(std::max(c0, 0.0) / 3.0 / (A * (nu - 1))) : 0.0;
+  for (char x : best_use) nu += x;
+  out.rate_rms_radps = A > 0.0 ? std::sqrt(A) : 0.0;
+  const double sgg = A > 0.0 && nu > 1 ? A * (nu - 1) : 0.0;
+  out.sigma_s = sgg > 0.0 ? std::sqrt(c0 / 3.0 / sgg) : 0.0;
+  // Observability: the attitude must tie the scatter to Δ.
+  char buf[200];
+  if (!(sgg > 0.0) || nu < 2) {
+    out.observable = false;
+    out.unobservable_why = "the boresight scatter does not change with the delay (no attitude dynamics at the exposures)";
+  } else if (best == 0 || best == n - 1) {
+    out.observable = false;
+    std::snprintf(buf, sizeof buf, "the scan minimum lies at the scan limit (%.1f ms)", out.scan_delay_s[best] * 1e3);
+    out.unobservable_why = buf;
+  } else if (out.sigma_s > opts.max_sigma_s) {
+    out.observable = false;
+    std::snprintf(buf, sizeof buf,
+                  "delay sigma %.1f ms > %.1f ms: attitude rates at the exposures vary by only %.3f deg/s RMS "
+                  "against a boresight scatter of %.1f arcsec",
+                  out.sigma_s * 1e3, opts.max_sigma_s * 1e3, out.rate_rms_radps * 180.0 / M_PI,
+                  std::sqrt(std::max(c0, 0.0) / 3.0) / 4.84813681109536e-6);
+    out.unobservable_why = buf;
+  }
   auto C = PerImageBoresight(traj, ref, idx, out.delay_s);
   if (!C.ok()) return C.error();
-  const std::vector<char> use = RobustInliers(C.value(), opts.boresight);
-  out.boresight = MakeResult(FitFixed(C.value(), use), ref, idx, use);
+  const std::vector<char> fin = RobustInliers(C.value(), opts.boresight);
+  out.boresight = MakeResult(FitFixed(C.value(), fin), ref, idx, fin);
   return out;
 }
 

@@ -297,8 +297,8 @@ struct Block {
   std::vector<ExteriorOrientation> reference;
 };
 
-Block MakeBlock(const Camera& truth, const MappingFrame& m, double att_noise_rad = 0.0, uint32_t seed = 1) {
-  FlightSpec fs;
+Block MakeBlock(const Camera& truth, const MappingFrame& m, double att_noise_rad = 0.0, uint32_t seed = 1,
+                FlightSpec fs = {}) {
   fs.duration_s = 400.0;
   fs.heading = 1.2;
   Block b;
@@ -370,6 +370,64 @@ TEST(Calibration, NoisyReferenceWithOutliersGivesHonestStd) {
   }
   const Eigen::Vector3d err = LogSO3(br.C_b_c * C_b_c(truth).transpose());
   for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(err(k)), 4.0 * br.sigma_mean_rad(k) + 0.3 * kArcsec);
+}
+
+// Residual RLG dither as the simulator makes it (docs/simulator.md: 9, 20, 30 Hz, 0.2 deg/s,
+// about fixed axes): an attitude error of 13", 6", 4" at IMU frequencies in the trajectory,
+// absent from the reference EO. It made the raw scan cost a random function of Δ.
+Trajectory WithDither(Trajectory tr) {
+  const double f[3] = {9.0, 20.0, 30.0}, ph[3] = {0.3, 1.9, 4.1};
+  const Eigen::Vector3d ax[3] = {Eigen::Vector3d(1, 2, 0.5).normalized(), Eigen::Vector3d(-1, 0.5, 1).normalized(),
+                                 Eigen::Vector3d(0.3, -1, 1).normalized()};
+  const GpsTime t0 = tr.records.front().t;
+  for (auto& r : tr.records) {
+    const double t = SecondsBetween(r.t, t0);
+    Eigen::Vector3d e = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) e += ax[k] * (0.2 * kDeg / (2 * kPi * f[k])) * std::sin(2 * kPi * f[k] * t + ph[k]);
+    r.C_l_b = r.C_l_b * ExpSO3(e);
+  }
+  return tr;
+}
+
+// Issue: on calm straight strips at 200 Hz the attitude scan reported 75.9 ms (sigma 1.3 ms)
+// for a true 0 (the cost compared over inlier sets changing with Δ, its fine structure from
+// the dither, the sigma from the dither rates). Now: not observable, with a large sigma.
+TEST(Calibration, CalmStripsWithDitherAreNotObservable) {
+  FlightSpec fs;
+  fs.osc_amp = 0.01 * kDeg;  // ~0.03 deg/s rates: no usable attitude dynamics
+  fs.rate_hz = 200.0;
+  const Camera truth = RmkCamera();  // delay 0
+  Block b = MakeBlock(truth, MissionFrame(), 8.0 * kArcsec, 5, fs);
+  b.traj = WithDither(b.traj);
+  const auto ref = MatchReference(b.events, b.reference).value();
+  const DelayResult d = CalibrateDelay(b.traj, ref).value();
+  EXPECT_FALSE(d.observable) << d.delay_s << " +- " << d.sigma_s;
+  EXPECT_FALSE(d.unobservable_why.empty());
+  EXPECT_GT(d.sigma_s, DelayOptions{}.max_sigma_s);
+  // The scan (windowed cost, one inlier set) is smooth: no node differs from the mean of its
+  // neighbours by more than 1 % of the cost (the raw one jumped by 30 %).
+  for (size_t k = 1; k + 1 < d.scan_cost_rad2.size(); ++k)
+    EXPECT_LT(std::abs(d.scan_cost_rad2[k] - 0.5 * (d.scan_cost_rad2[k - 1] + d.scan_cost_rad2[k + 1])),
+              0.01 * d.scan_cost_rad2[k])
+        << k;
+}
+
+// With attitude dynamics (1.5 deg oscillations, rates ~3 deg/s) the dither does not hide the
+// delay: found, observable, within its sigma.
+TEST(Calibration, TurbulenceWithDitherFindsTheDelay) {
+  FlightSpec fs;
+  fs.rate_hz = 200.0;
+  Camera truth = RmkCamera();
+  truth.delay_s = 0.085;
+  Block b = MakeBlock(truth, MissionFrame(), 8.0 * kArcsec, 6, fs);
+  b.traj = WithDither(b.traj);
+  const auto ref = MatchReference(b.events, b.reference).value();
+  const DelayResult d = CalibrateDelay(b.traj, ref).value();
+  EXPECT_TRUE(d.observable) << d.unobservable_why;
+  EXPECT_NEAR(d.delay_s, 0.085, 2e-3);
+  EXPECT_LT(std::abs(d.delay_s - 0.085), 4.0 * d.sigma_s + 1e-4);
+  EXPECT_LT(d.sigma_s, 2e-3);
+  EXPECT_GT(d.rate_rms_radps, 0.5 * kDeg);
 }
 
 TEST(Calibration, LeverArmResidualCheck) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -299,10 +300,27 @@ Result<MissionResult> RunStages(const MissionConfig& m, const std::string& out_d
           cr.camera_in = cam;
           cr.crs = crs;
           cr.delay = Take(photo::CalibrateDelay(traj, pairs));
-          cam.delay_s = cr.delay.delay_s;
-          cam.boresight = cr.delay.boresight.boresight;
+          r.figures["delay_attitude_ms"] = cr.delay.delay_s * 1e3;
+          r.figures["delay_attitude_sigma_ms"] = cr.delay.sigma_s * 1e3;
+          r.figures["delay_attitude_observable"] = cr.delay.observable;
+          r.figures["attitude_rate_rms_deg_s"] = cr.delay.rate_rms_radps / kDeg;
+          if (!cr.delay.observable) r.figures["delay_attitude_warning"] = cr.delay.unobservable_why;
+          if (cr.delay.observable || m.delay_from == "positions") {
+            cam.delay_s = cr.delay.delay_s;
+            cam.boresight = cr.delay.boresight.boresight;
+          } else {
+            // Not observable from the attitude: keep the nominal delay of camera.yaml rather than
+            // a confident wrong value, and say so; the boresight is estimated at that delay.
+            std::fprintf(stderr,
+                         "warning: calibrate: the camera delay is not observable from the attitude (%s); keeping the "
+                         "nominal %.1f ms of %s (processing.delay_from=positions estimates it from the positions)\n",
+                         cr.delay.unobservable_why.c_str(), cam.delay_s * 1e3, m.camera_file.c_str());
+            const auto b = Take(photo::CalibrateBoresight(traj, pairs, cam.delay_s));
+            cr.delay.delay_s = cam.delay_s;
+            cr.delay.boresight = b;
+            cam.boresight = b.boresight;
+          }
           cr.lever_arm = Take(photo::CheckLeverArm(traj, pairs, cam));
-          r.figures["delay_attitude_ms"] = cam.delay_s * 1e3;
           if (m.delay_from == "positions") {
             // Straight, smooth strips leave the delay weakly observable in the attitude (thesis
             // 6.3 relies on turbulence); with a surveyed lever arm the perspective-centre

@@ -63,6 +63,14 @@ Result<BoresightResult> CalibrateBoresight(const Trajectory& traj, const std::ve
 struct DelayOptions {
   double min_s = -0.1, max_s = 0.1, step_s = 0.005;  ///< scan range and step [s] (thesis: ±100 ms)
   double tolerance_s = 1e-5;  ///< refinement (golden-section) tolerance [s]
+  /// The delay counts as observable only when its 1-sigma is at most this [s] (and the
+  /// minimum is inside the scan range): straight, calm strips leave the boresight scatter
+  /// almost independent of the delay (docs/photo.md §4.2).
+  double max_sigma_s = 0.005;
+  /// Width [s] of the symmetric window over which the cost is averaged about each Δ (0 = the
+  /// raw cost): removes the cost's fine structure from attitude errors at IMU frequencies
+  /// (dither, vibration), which otherwise decides the minimum on calm strips.
+  double cost_window_s = 0.2;
   BoresightOptions boresight;
   bool Validate(std::string* why) const;
 };
@@ -74,12 +82,26 @@ struct DelayResult {
   std::vector<double> scan_delay_s;   ///< the scanned Δ [s]
   std::vector<double> scan_cost_rad2;  ///< sum of the three boresight-angle variances [rad^2]
   BoresightResult boresight;  ///< boresight at the found delay
+  /// False when the attitude does not determine the delay: cost without curvature, minimum
+  /// at a scan limit, or sigma_s > max_sigma_s. delay_s is then the (meaningless) minimum;
+  /// callers keep their nominal delay. `unobservable_why` says which test failed.
+  bool observable = true;
+  std::string unobservable_why;
+  /// sqrt(A), A the cost's curvature at the minimum (docs/photo.md §4.2): the RMS variation
+  /// of the attitude rate between the exposures the delay is estimated from [rad/s].
+  double rate_rms_radps = 0.0;
+  /// Inlier-set iterations of the scan (the set is frozen during each scan).
+  int inlier_iterations = 0;
 };
 
 /// Constant camera delay: for each Δ in the scan the boresight scatter (sum of the variances
-/// of the three angles, thesis 6.3) is evaluated; the minimum is refined by golden-section
-/// search within one step on either side with the inlier set of the scan minimum. Accuracy
-/// with error-free reference EO and attitude dynamics: < 0.1 ms.
+/// of the three angles, thesis 6.3) is evaluated over ONE inlier set for the whole scan (a
+/// cost compared over different inlier sets jumps where the rejection changes and had its
+/// minimum there); the set is re-chosen at the scan minimum and the scan repeated until the
+/// set is stable. The minimum is refined by golden-section search within one step on either
+/// side. Accuracy with error-free reference EO and attitude dynamics: < 0.1 ms. Reports
+/// `observable` = false instead of a confident value when the attitude dynamics at the
+/// exposures do not determine the delay.
 Result<DelayResult> CalibrateDelay(const Trajectory& traj, const std::vector<ReferencePair>& ref,
                                    const DelayOptions& opts = {});
 
