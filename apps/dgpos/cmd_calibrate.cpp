@@ -13,6 +13,7 @@ struct Opts {
   std::string traj, events, camera, reference, crs, out;
   std::vector<std::string> set;
   double scan_min_ms = -100, scan_max_ms = 100, scan_step_ms = 5, central = 0.8, outlier_sigmas = 3.0;
+  double window_ms = 200, max_sigma_ms = 5;
   bool no_delay = false;
 };
 }  // namespace
@@ -29,6 +30,8 @@ DGPOS_COMMAND("calibrate", "Boresight (eq. 6.1) and camera delay (scan, Fig. 6.5
   sub.add_option("--scan-min-ms", o->scan_min_ms, "Delay scan start [ms] (default -100)");
   sub.add_option("--scan-max-ms", o->scan_max_ms, "Delay scan end [ms] (default 100)");
   sub.add_option("--scan-step-ms", o->scan_step_ms, "Delay scan step [ms] (default 5)");
+  sub.add_option("--cost-window-ms", o->window_ms, "Average the scan cost over this window about each delay [ms] (default 200; 0 = raw)");
+  sub.add_option("--max-sigma-ms", o->max_sigma_ms, "Delay sigma above which it is reported not observable [ms] (default 5)");
   sub.add_option("--central-fraction", o->central, "Use images in this central fraction of the block (default 0.8)");
   sub.add_option("--outlier-sigmas", o->outlier_sigmas, "Reject images beyond this many robust sigmas (default 3)");
   sub.add_flag("--no-delay", o->no_delay, "Boresight only, at the camera.yaml delay_s");
@@ -38,6 +41,8 @@ DGPOS_COMMAND("calibrate", "Boresight (eq. 6.1) and camera delay (scan, Fig. 6.5
     photo::DelayOptions d;
     d.min_s = o->scan_min_ms * 1e-3, d.max_s = o->scan_max_ms * 1e-3, d.step_s = o->scan_step_ms * 1e-3;
     d.tolerance_s = std::min(1e-5, 0.5 * d.step_s);
+    d.cost_window_s = o->window_ms * 1e-3;
+    d.max_sigma_s = o->max_sigma_ms * 1e-3;
     d.boresight.central_fraction = o->central;
     d.boresight.outlier_sigmas = o->outlier_sigmas;
     std::string why;
