@@ -252,6 +252,7 @@ std::string RenderMissionReport(const MissionReportData& d) {
     }
     r.AddHeading("Camera delay calibration (thesis Fig. 6.5)");
     r.AddChart("Boresight scatter vs assumed delay", "delay [ms]", "sqrt(sum of variances) [arcsec]", ms, {"scatter"}, {cost});
+    if (!d.delay_note.empty()) r.AddNote(d.delay_note);
   }
 
   if (!d.eo_diff.empty()) {

@@ -344,6 +344,17 @@ Result<MissionResult> RunStages(const MissionConfig& m, const std::string& out_d
           r.figures["images_used"] = cr.delay.boresight.n_used;
           rep.delay_scan_s = cr.delay.scan_delay_s;
           rep.delay_scan_cost = cr.delay.scan_cost_rad2;
+          {
+            char note[400];
+            std::snprintf(note, sizeof note, "Attitude scan: %.1f ms (sigma %.1f ms)%s%s. Delay used: %.1f ms (%s).",
+                          r.figures["delay_attitude_ms"].get<double>(), r.figures["delay_attitude_sigma_ms"].get<double>(),
+                          cr.delay.observable ? "" : ", NOT observable: ", cr.delay.unobservable_why.c_str(),
+                          cam.delay_s * 1e3,
+                          m.delay_from == "positions" ? "from the positions"
+                          : cr.delay.observable       ? "from the attitude"
+                                                      : "nominal, camera.yaml");
+            rep.delay_note = note;
+          }
         });
       }
       std::vector<photo::ExteriorOrientation> eo;

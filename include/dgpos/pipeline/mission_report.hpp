@@ -50,6 +50,7 @@ struct MissionReportData {
   std::vector<std::string> cp_id;
   std::vector<Eigen::Vector3d> cp_diff;        ///< E, N, H [m]
   std::vector<double> delay_scan_s, delay_scan_cost;
+  std::string delay_note;  ///< attitude delay estimate, or why it is not observable
   std::vector<StageRecord> stages;
   std::map<std::string, ComponentStats> eo_vs_reference, checkpoints;
   std::vector<std::string> notes;              ///< e.g. where the simulation differs from the thesis
