@@ -20,22 +20,7 @@ constexpr double kLat0 = 50.9 * kDeg, kLon0 = 6.46 * kDeg, kH0 = 150.0;
 // Circle of radius 1 km at 60 m/s, 900 m above the base, centred 24.75 km east and north
 // of it (35 km, the demo's geometry); 10 Hz, level.
 Trajectory FarCircle(GpsTime t0, double seconds) {
-  Trajectory tr;
-  const geodesy::Geodetic base{kLat0, kLon0, kH0};
-  const double R = 1000.0, w = 60.0 / R;
-  for (int i = 0; i <= static_cast<int>(seconds * 10); ++i) {
-    const double t = 0.1 * i;
-    const Eigen::Vector3d d(24750.0 + R * std::cos(w * t), 24750.0 + R * std::sin(w * t), 900.0);
-    const geodesy::Geodetic g = geodesy::FromEnuOffset(base, d);
-    TrajectoryRecord r;
-    r.t = t0 + SecondsToNs(t);
-    r.lat_rad = g.lat;
-    r.lon_rad = g.lon;
-    r.h_m = g.h;
-    r.v_eb_l = Eigen::Vector3d(-R * w * std::sin(w * t), R * w * std::cos(w * t), 0.0);
-    tr.records.push_back(r);
-  }
-  return tr;
+  return testing::CircleFlight(t0, seconds, {kLat0, kLon0, kH0}, Eigen::Vector3d(24750.0, 24750.0, 900.0), 1000.0, 60.0);
 }
 
 struct Score {

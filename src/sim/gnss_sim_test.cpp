@@ -19,22 +19,7 @@ constexpr double kLat0 = 51.08 * kDeg, kLon0 = -114.13 * kDeg, kH0 = 1100.0;
 
 // Circle of radius 600 m at 30 m/s, centre 1 km east of the base, 300 m above it; 10 Hz.
 Trajectory Circle(GpsTime t0, double seconds) {
-  Trajectory tr;
-  const geodesy::Geodetic base{kLat0, kLon0, kH0};
-  const double R = 600.0, w = 30.0 / R;
-  for (int i = 0; i <= static_cast<int>(seconds * 10); ++i) {
-    const double t = 0.1 * i;
-    const Eigen::Vector3d d(1000.0 + R * std::cos(w * t), R * std::sin(w * t), 300.0);
-    const geodesy::Geodetic g = geodesy::FromEnuOffset(base, d);
-    TrajectoryRecord r;
-    r.t = t0 + SecondsToNs(t);
-    r.lat_rad = g.lat;
-    r.lon_rad = g.lon;
-    r.h_m = g.h;
-    r.v_eb_l = Eigen::Vector3d(-R * w * std::sin(w * t), R * w * std::cos(w * t), 0.0);
-    tr.records.push_back(r);
-  }
-  return tr;
+  return testing::CircleFlight(t0, seconds, {kLat0, kLon0, kH0}, Eigen::Vector3d(1000.0, 0.0, 300.0), 600.0, 30.0);
 }
 
 TEST(GnssSim, ObservablesMatchGeometryAndNoise) {
