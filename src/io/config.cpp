@@ -162,6 +162,23 @@ std::string Config::Resolve(const std::string& p) const {
 }
 std::string Config::GetPath(const std::string& key) const { return Resolve(GetString(key, "")); }
 
+std::vector<std::string> Config::GetPaths(const std::string& key) const {
+  std::vector<std::string> out;
+  if (!Has(key)) return out;
+  const YAML::Node n = Node(key);
+  if (n.IsScalar()) {
+    out.push_back(GetPath(key));
+  } else if (n.IsSequence()) {
+    for (const auto& e : n) {
+      if (!e.IsScalar()) Fail(key, "expected a file name or a list of file names");
+      out.push_back(Resolve(e.as<std::string>()));
+    }
+  } else {
+    Fail(key, "expected a file name or a list of file names");
+  }
+  return out;
+}
+
 std::string Config::Dump() const {
   YAML::Emitter e;
   e << root_;

@@ -109,16 +109,7 @@ IntegrateConfig ReadIntegrateConfig(const Config& c) {
   // Tight coupling: DD model, ambiguity resolution and slip tests (user units: deg, m, cycles).
   r.rover_file = c.GetPath("tc.rover_file");
   r.base_file = c.GetPath("tc.base_file");
-  if (c.Has("tc.nav_file")) {
-    const YAML::Node n = c.Node("tc.nav_file");
-    if (n.IsScalar()) {
-      r.nav_files.push_back(c.GetPath("tc.nav_file"));
-    } else if (n.IsSequence()) {
-      for (const auto& e : n) r.nav_files.push_back(c.Resolve(e.as<std::string>()));
-    } else {
-      c.Fail("tc.nav_file", "expected a file name or a list of file names");
-    }
-  }
+  r.nav_files = c.GetPaths("tc.nav_file");
   if (c.Has("tc.base_xyz_m")) {
     r.base_xyz_m = Vec3(c, "tc.base_xyz_m", Eigen::Vector3d::Zero());
     if (r.base_xyz_m.norm() < 6.0e6 || r.base_xyz_m.norm() > 6.5e6) c.Fail("tc.base_xyz_m", "expected ECEF X, Y, Z [m] near the Earth's surface");

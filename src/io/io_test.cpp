@@ -430,6 +430,28 @@ TEST_F(IoTest, ConfigOverridesPathsAndErrors) {
   EXPECT_FALSE(Config::Load(P("none.yaml")).ok());
 }
 
+TEST_F(IoTest, ConfigPathListsResolveOneOrManyAndNameTheLine) {
+  fs::create_directories(dir_ / "cfg");
+  const std::string p = Write("cfg/l.yaml", "one: a.nav\nmany: [a.nav, /abs/b.nav]\nbad: {x: 1}\nnested: [[a]]\n");
+  auto c = Config::Load(p);
+  ASSERT_TRUE(c.ok()) << c.error().Message();
+  const Config& cfg = c.value();
+  const std::string a = (dir_ / "cfg" / "a.nav").lexically_normal().string();
+  EXPECT_EQ(cfg.GetPaths("one"), std::vector<std::string>{a});
+  EXPECT_EQ(cfg.GetPaths("many"), (std::vector<std::string>{a, "/abs/b.nav"}));
+  EXPECT_TRUE(cfg.GetPaths("absent").empty());
+  for (const char* key : {"bad", "nested"}) {
+    try {
+      cfg.GetPaths(key);
+      FAIL() << "expected a DataError for " << key;
+    } catch (const DataError& e) {
+      EXPECT_EQ(e.error().field, key);
+      EXPECT_EQ(e.error().file, p);
+      EXPECT_EQ(e.error().line, std::string(key) == "bad" ? 3 : 4);
+    }
+  }
+}
+
 TEST_F(IoTest, InspectDetectsAndReports) {
   const ImuSeries a = RandomImu(300, 100.0);
   ASSERT_TRUE(WriteImuKfgins(P("imu.txt"), a).ok());

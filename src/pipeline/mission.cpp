@@ -72,12 +72,7 @@ Result<MissionConfig> MissionFromConfig(const io::Config& cfg) {
   m.gnss_solution_format = cfg.GetString("gnss.solution_format", m.gnss_solution_format);
   m.rover_obs = cfg.GetPath("gnss.rover");
   m.base_obs = cfg.GetPath("gnss.base");
-  if (cfg.Has("gnss.nav")) {
-    const YAML::Node n = cfg.Node("gnss.nav");
-    if (n.IsScalar()) m.nav_files.push_back(cfg.Resolve(n.as<std::string>()));
-    else if (n.IsSequence()) for (const auto& e : n) m.nav_files.push_back(cfg.Resolve(e.as<std::string>()));
-    else cfg.Fail("gnss.nav", "expected a file name or a list of file names");
-  }
+  m.nav_files = cfg.GetPaths("gnss.nav");
   if (cfg.Has("gnss.base_xyz_m")) {
     const auto v = cfg.GetDoubles("gnss.base_xyz_m", {});
     if (v.size() != 3) cfg.Fail("gnss.base_xyz_m", "expected [X, Y, Z] in metres");

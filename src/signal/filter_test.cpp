@@ -20,6 +20,19 @@ using testing::GoldenPath;
 using testing::MaxAbsDiff;
 using testing::ReadGolden;
 
+// Least-squares slope of log PSD against log frequency over [f_lo, f_hi] [Hz] (the base of
+// the logarithm cancels): -gamma for 1/f^gamma noise.
+double LogLogSlope(const Spectrum& s, double f_lo, double f_hi) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (size_t k = 0; k < s.f_hz.size(); ++k) {
+    if (s.f_hz[k] < f_lo || s.f_hz[k] > f_hi) continue;
+    const double a = std::log(s.f_hz[k]), b = std::log(s.value[k]);
+    sx += a, sy += b, sxx += a * a, sxy += a * b, ++n;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
 class Filtering : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -215,15 +228,7 @@ TEST(Kasdin, FilterRecursionAndSpectralSlope) {
   for (double v : KasdinFilter(10, 2.0)) EXPECT_DOUBLE_EQ(v, 1.0);
   // PSD slope of gamma = 1 noise over two decades: log-log slope -1 within 0.1.
   const auto x = KasdinNoise(1 << 17, 1.0, 1.0, 42);
-  const Spectrum s = WelchPsd(x, 1.0, 4096);
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  int n = 0;
-  for (size_t k = 0; k < s.f_hz.size(); ++k) {
-    if (s.f_hz[k] < 0.002 || s.f_hz[k] > 0.2) continue;
-    const double a = std::log10(s.f_hz[k]), b = std::log10(s.value[k]);
-    sx += a, sy += b, sxx += a * a, sxy += a * b, ++n;
-  }
-  EXPECT_NEAR((n * sxy - sx * sy) / (n * sxx - sx * sx), -1.0, 0.1);
+  EXPECT_NEAR(LogLogSlope(WelchPsd(x, 1.0, 4096), 0.002, 0.2), -1.0, 0.1);
 }
 
 TEST(Kasdin, FilterClosedFormsForIntegerGamma) {
@@ -270,15 +275,7 @@ TEST(Kasdin, SpectralSlopeForSeveralGammas) {
   // -gamma to within 0.4 % (sin x ~ x); Welch scatter over 2^18 samples stays well inside 0.05.
   for (double gamma : {0.5, 1.5, -2.0}) {
     const auto x = KasdinNoise(1 << 18, gamma, 1.0, 11);
-    const Spectrum s = WelchPsd(x, 1.0, 4096);
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    int n = 0;
-    for (size_t k = 0; k < s.f_hz.size(); ++k) {
-      if (s.f_hz[k] < 0.002 || s.f_hz[k] > 0.05) continue;
-      const double a = std::log(s.f_hz[k]), b = std::log(s.value[k]);
-      sx += a, sy += b, sxx += a * a, sxy += a * b, ++n;
-    }
-    EXPECT_NEAR((n * sxy - sx * sy) / (n * sxx - sx * sx), -gamma, 0.05) << "gamma " << gamma;
+    EXPECT_NEAR(LogLogSlope(WelchPsd(x, 1.0, 4096), 0.002, 0.05), -gamma, 0.05) << "gamma " << gamma;
   }
 }
 

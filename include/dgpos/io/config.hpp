@@ -40,6 +40,9 @@ class Config {
   std::string RequireString(const std::string& key) const;
   /// A path value resolved against the config's folder (absolute paths unchanged); "" if absent.
   std::string GetPath(const std::string& key) const;
+  /// A file name or a list of file names, each resolved like GetPath; empty when the key is
+  /// absent. Anything else is an error naming FILE:LINE:key.
+  std::vector<std::string> GetPaths(const std::string& key) const;
   /// Resolve any path against the config's folder.
   std::string Resolve(const std::string& p) const;
 
